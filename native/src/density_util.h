@@ -63,4 +63,10 @@ float density_sanitize(float d);
 void density_batch_by_points(const wisp_volume *v, size_t n, const float *x, const float *y,
                              const float *z, float t, float *out);
 
+/* (hcloud, for tests) Turns the cloud model's per-primitive culling (in the
+ * density and in max_density) off (0) or on (1, what commit sets) on a
+ * committed cloud volume, so tests can compare it with the union-box cull
+ * alone.  Does nothing for other models. */
+void density_cloud_set_tight(wisp_volume *v, int tight);
+
 #endif

@@ -10,6 +10,9 @@
 #include <string.h>
 
 #include "check.h"
+#include "density.h"
+#include "density_util.h"
+#include "march_skip.h"
 #include "wisp/wisp.h"
 
 static wisp_context *ctx;
@@ -512,6 +515,128 @@ static void test_batch(void)
     }
 }
 
+/* Per-primitive culling (density_cloud.c's reaches) against the union-box
+ * cull alone, which evaluates the noise and the displaced field everywhere
+ * in the union box: the same bits at every point, single and batch, and
+ * every skip cell that max_density calls empty reads 0 at every sampled
+ * point of it with the per-primitive cull off. */
+static void check_tight_cull(wisp_volume *v, double t, int points, size_t *culled_out,
+                             size_t *empty_tight, size_t *empty_loose)
+{
+    double lo[3], hi[3];
+    wisp_volume_get_bounds(v, lo, hi);
+    enum { B = 512 };
+    float x[B], y[B], z[B], tight_b[B];
+    size_t mismatches = 0, batch_mismatches = 0, culled = 0;
+    for (int done = 0; done < points; done += B) {
+        for (int i = 0; i < B; i++) {
+            x[i] = (float)(lo[0] + (hi[0] - lo[0]) * urand());
+            y[i] = (float)(lo[1] + (hi[1] - lo[1]) * urand());
+            z[i] = (float)(lo[2] + (hi[2] - lo[2]) * urand());
+        }
+        density_cloud_set_tight(v, 1);
+        wisp_volume_density_batch(v, B, x, y, z, (float)t, tight_b);
+        for (int i = 0; i < B; i++) {
+            density_cloud_set_tight(v, 1);
+            float a = wisp_volume_density(v, x[i], y[i], z[i], t);
+            density_cloud_set_tight(v, 0);
+            float b = wisp_volume_density(v, x[i], y[i], z[i], t);
+            if (memcmp(&a, &b, sizeof a) != 0)
+                mismatches++;
+            if (memcmp(&tight_b[i], &b, sizeof b) != 0)
+                batch_mismatches++;
+            if (b == 0.0f)
+                culled++;
+        }
+    }
+    CHECK(mismatches == 0);
+    CHECK(batch_mismatches == 0);
+    *culled_out = culled;
+
+    /* The skip grid as the marcher builds it, tight and loose. */
+    march_skip sk_t, sk_l;
+    density_cloud_set_tight(v, 1);
+    CHECK(march_skip_build(&sk_t, v, v->bounds, (float)t));
+    density_cloud_set_tight(v, 0);
+    CHECK(march_skip_build(&sk_l, v, v->bounds, (float)t));
+    *empty_tight = sk_t.empty_cells;
+    *empty_loose = sk_l.empty_cells;
+    CHECK(sk_t.empty_cells >= sk_l.empty_cells);
+    size_t nonzero = 0;
+    if (sk_t.empty) {
+        vec3 size = v3_sub(v->bounds.max, v->bounds.min);
+        for (int k = 0; k < sk_t.n[2]; k++)
+            for (int j = 0; j < sk_t.n[1]; j++)
+                for (int i = 0; i < sk_t.n[0]; i++) {
+                    size_t at = ((size_t)k * sk_t.n[1] + j) * sk_t.n[0] + i;
+                    if (!sk_t.empty[at])
+                        continue;
+                    for (int s = 0; s < 16; s++) {
+                        float px = v->bounds.min.x + size.x * ((float)i + (float)urand()) / sk_t.n[0];
+                        float py = v->bounds.min.y + size.y * ((float)j + (float)urand()) / sk_t.n[1];
+                        float pz = v->bounds.min.z + size.z * ((float)k + (float)urand()) / sk_t.n[2];
+                        if (wisp_volume_density(v, px, py, pz, t) != 0.0f)
+                            nonzero++;
+                    }
+                }
+    }
+    CHECK(nonzero == 0);
+    density_cloud_set_tight(v, 1);
+    march_skip_release(&sk_t);
+    march_skip_release(&sk_l);
+}
+
+static void test_cloud_reaches(void)
+{
+    /* The showcase cumulus: 8 primitives, displacement 0.9. */
+    wisp_scene *scene = NULL;
+    CHECK_OK(ctx, wisp_scene_load(ctx, WISP_SOURCE_DIR "/examples/default.json", &scene));
+    if (!scene)
+        return;
+    wisp_volume *v = (wisp_volume *)wisp_scene_volume(scene, 0);
+    size_t culled, et, el;
+    check_tight_cull(v, 0.0, 65536, &culled, &et, &el);
+    printf("default.json: %zu of 65536 random points read 0; skip cells empty: %zu "
+           "per-primitive, %zu union box\n", culled, et, el);
+    check_tight_cull(v, 3.7, 16384, &culled, &et, &el);
+    wisp_scene_destroy(scene);
+
+    /* Every primitive kind (a negative blob carves, a rounded box), the
+     * Worley basis (|D| up to 3.5 A, offset by A/2) and sphere bounds. */
+    for (int basis = 0; basis <= 4; basis += 3) {
+        wisp_volume *c = make("cloud");
+        double lo[3] = {-3, -3, -2}, hi[3] = {3, 3, 2};
+        CHECK_OK(ctx, wisp_volume_set_bounds(c, lo, hi,
+                                             basis ? WISP_BOUNDS_SPHERE : WISP_BOUNDS_BOX));
+        set(c, "basis", basis);
+        set(c, "displacement", 0.15);
+        set(c, "base", 0.0);
+        set(c, "coverage", 0.9);
+        wisp_primitive p[5] = {{0}};
+        p[0].type = WISP_PRIM_SPHERE;
+        p[0].center[0] = -1.5; p[0].radius = 0.6;
+        p[1].type = WISP_PRIM_ELLIPSOID;
+        p[1].center[0] = 1.2; p[1].center[1] = 1.0; p[1].center[2] = 0.3;
+        p[1].radii[0] = 1.1; p[1].radii[1] = 0.4; p[1].radii[2] = 0.5;
+        p[2].type = WISP_PRIM_BOX;
+        p[2].min[0] = 0.5; p[2].min[1] = -2.0; p[2].min[2] = -1.0;
+        p[2].max[0] = 1.5; p[2].max[1] = -1.2; p[2].max[2] = -0.2;
+        p[2].rounding = 0.2;
+        p[3].type = WISP_PRIM_BLOB;
+        p[3].center[1] = 1.6; p[3].center[2] = -0.8; p[3].radius = 0.9; p[3].strength = 1.4;
+        p[4].type = WISP_PRIM_BLOB;
+        p[4].center[1] = 1.4; p[4].center[2] = -0.8; p[4].radius = 0.5; p[4].strength = -1.0;
+        for (int i = 0; i < 5; i++)
+            CHECK_OK(ctx, wisp_volume_add_primitive(c, &p[i]));
+        CHECK_OK(ctx, wisp_volume_commit(c));
+        check_tight_cull(c, 0.5, 65536, &culled, &et, &el);
+        /* Small primitives in big bounds: most of the union box is clear
+         * of every reach. */
+        CHECK(et > el);
+        wisp_volume_destroy(c);
+    }
+}
+
 int main(void)
 {
     wisp_context_create(&ctx);
@@ -521,6 +646,7 @@ int main(void)
     test_cloud();
     test_grid();
     test_batch();
+    test_cloud_reaches();
     wisp_context_destroy(ctx);
     return check_summary();
 }
