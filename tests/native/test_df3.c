@@ -4,6 +4,7 @@
  * failed writes that leave no file and keep the old one. */
 #define _DEFAULT_SOURCE
 #include <dirent.h>
+#include <math.h>
 #include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -138,6 +139,126 @@ static void test_bytes(void)
         CHECK(b[6 + 2 + 4 * (1 + 5 * 1)] == 128); /* data (1,0,0) = 1.0 */
     }
     free(b);
+    wisp_grid_destroy(g);
+}
+
+/* The straightforward conversion, as the writer first had it: u = v k,
+ * round half up after clamping, big-endian byte by byte. */
+static void reference_bytes(const float *v, size_t n, int bits, double scale, unsigned char *out)
+{
+    const int bytes = bits / 8;
+    const double maxint = bits == 32 ? 4294967295.0 : (double)((1u << bits) - 1u);
+    const double k = maxint / scale;
+    for (size_t i = 0; i < n; i++) {
+        double u = (double)v[i] * k;
+        uint32_t q = 0;
+        if (u > 0.0)
+            q = u >= maxint ? (uint32_t)maxint : (uint32_t)(u + 0.5);
+        for (int b = bytes - 1; b >= 0; b--) {
+            out[i * (size_t)bytes + (size_t)b] = (unsigned char)(q & 0xffu);
+            q >>= 8;
+        }
+    }
+}
+
+/* Awkward values at pseudo-random places in the first 2400 voxels (so each
+ * meets every lane of the 8-value blocks and the scalar tail of a row of
+ * nx: checked), random values in [-0.1, 1.1] 65535 elsewhere. */
+static void fill_awkward(float *d, size_t N, size_t nx)
+{
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 1e-45f, 1.17549435e-38f, 1e-40f,
+                             -1e-40f, INFINITY, -INFINITY, NAN, -NAN, 0.5f, 1.5f, 2.5f,
+                             127.5f, 128.5f, 254.5f, 255.0f, 255.5f, 256.0f, 32767.5f, 32768.5f,
+                             65534.5f, 65535.0f, 65535.5f, 65536.0f, 1e9f, 4294967295.0f,
+                             4294967296.0f, 3e38f, -3e38f, 0.49999997f, 0.50000006f,
+                             1.4999999f, 1.5000001f};
+    enum { NS = sizeof special / sizeof special[0] };
+    unsigned lanes[NS] = {0}; /* bit l: met lane l; bit 8: met the tail */
+    const size_t vec_end = nx / 8 * 8;
+    uint32_t r = 99u;
+    for (size_t i = 0; i < N; i++) {
+        r = r * 1664525u + 1013904223u;
+        if (i < 2400) {
+            size_t j = (r >> 16) % NS, x = i % nx;
+            d[i] = special[j];
+            lanes[j] |= x < vec_end ? 1u << (x % 8) : 1u << 8;
+        } else {
+            d[i] = ((float)(r >> 8) / 16777216.0f * 1.2f - 0.1f) * 65535.0f;
+        }
+    }
+    for (size_t j = 0; j < NS; j++)
+        CHECK(lanes[j] == 0x1ffu);
+}
+
+/* The writer's (vectorised) conversion against reference_bytes on awkward
+ * values: 0 and -0, the maximum and beyond, infinities, NaN, negatives,
+ * denormals, exact halves of a level and their float neighbours, then
+ * random values; rows of 37 (not a multiple of the 8-value blocks), with
+ * and without padding, an explicit scale and the grid's maximum. */
+static void test_bytes_awkward(void)
+{
+    enum { NX = 37, NY = 5, NZ = 21, N = NX * NY * NZ };
+    wisp_grid *g = NULL;
+    CHECK_OK(ctx, wisp_grid_create(ctx, NX, NY, NZ, &g));
+    if (!g)
+        return;
+    float *d = wisp_grid_data(g);
+    unsigned char *want = malloc(6 + (size_t)N * 4);
+    const int widths[3] = {8, 16, 32};
+    for (int w = 0; w < 3; w++) {
+        const int bits = widths[w];
+        const double maxint = bits == 32 ? 4294967295.0 : (double)((1u << bits) - 1u);
+        /* scale = maxint: k = 1, so the halves above are exact halves of a
+         * level; 1: almost everything clips; 0: the grid's maximum, which
+         * the writer picks (values above 1e5, infinities included, are
+         * first set to 70000, else the maximum is +inf and every level 0). */
+        const double scales[3] = {maxint, 1.0, 0.0};
+        for (int si = 0; si < 3; si++) {
+            fill_awkward(d, N, NX);
+            if (scales[si] == 0.0)
+                for (size_t i = 0; i < N; i++)
+                    if (d[i] > 1e5f)
+                        d[i] = 70000.0f;
+            wisp_df3_options o;
+            wisp_df3_options_default(&o);
+            o.bits = bits;
+            o.scale = scales[si];
+            o.pad = si == 1 ? 2 : 0;
+            CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("awk.df3"), &o));
+            size_t n;
+            unsigned char *b = slurp(path_in("awk.df3"), &n);
+            const size_t sx = NX + 2 * (size_t)o.pad, sy = NY + 2 * (size_t)o.pad,
+                         sz = NZ + 2 * (size_t)o.pad, bytes = (size_t)bits / 8;
+            CHECK(n == 6 + sx * sy * sz * bytes);
+            if (!b || n != 6 + sx * sy * sz * bytes) {
+                free(b);
+                continue;
+            }
+            double scale = scales[si];
+            if (scale == 0.0) {
+                float m = 0.0f;
+                for (size_t i = 0; i < N; i++)
+                    if (d[i] > m)
+                        m = d[i];
+                scale = m > 0.0f ? (double)m : 1.0;
+            }
+            size_t bad = 0;
+            for (size_t z = 0; z < sz; z++)
+                for (size_t y = 0; y < sy; y++) {
+                    const unsigned char *got = b + 6 + bytes * sx * (y + sy * z);
+                    size_t p = (size_t)o.pad;
+                    int inside = z >= p && z < p + NZ && y >= p && y < p + NY;
+                    memset(want, 0, sx * bytes);
+                    if (inside)
+                        reference_bytes(d + NX * ((y - p) + NY * (z - p)), NX, bits, scale,
+                                        want + p * bytes);
+                    bad += memcmp(got, want, sx * bytes) != 0;
+                }
+            CHECK(bad == 0);
+            free(b);
+        }
+    }
+    free(want);
     wisp_grid_destroy(g);
 }
 
@@ -372,6 +493,7 @@ int main(void)
         return 1;
     }
     test_bytes();
+    test_bytes_awkward();
     test_round_trip();
     test_size_rule();
     test_spiral();
