@@ -13,8 +13,8 @@ bpy.ops.wisp.add_cloud, lights it, lays the screen out as a 3D viewport beside
 a tall Properties editor on the Data tab (where the wisp panel lives), waits for
 the threaded live bake to land in the Volume and for the viewport render to
 settle, saves the whole window with bpy.ops.screen.screenshot and quits.  The
-shell script crops it.  Window coordinates of the two areas go to OUT.json so
-the crop does not guess."""
+shell script crops it.  The areas' window coordinates go to OUT.json so the
+crop does not guess."""
 
 import json
 import os
@@ -50,8 +50,7 @@ bpy.context.preferences.view.show_splash = False
 addon_utils.enable("wisp_clouds", default_set=True)
 if addon_utils.check("wisp_clouds") != (True, True):
     fail("the wisp_clouds add-on did not enable from %s/blender_addon" % src)
-import wisp_clouds  # noqa: E402  (importable once enabled)
-from wisp_clouds import binding, panel  # noqa: E402
+from wisp_clouds import binding, panel  # noqa: E402  (importable once enabled)
 
 if not binding.available():
     fail("the wisp library did not load: %s" % binding.error)
