@@ -69,9 +69,10 @@ def pov_warnings(stderr):
     return out
 
 
-def prepare_scene(scene, work, intervals=None, samples=None, aa_level=None):
+def prepare_scene(scene, work, intervals=None, samples=None, aa_level=None, cache=None):
     """A copy of the scene in WORK with file names made absolute and, if asked,
-    the POV-Ray media sampling raised (march.pov37).  Returns its path."""
+    the POV-Ray media sampling raised (march.pov37) and wisp's density cache
+    set (march.cache: a resolution, "off" or "auto").  Returns its path."""
     with open(scene) as f:
         doc = json.load(f)
     base = os.path.dirname(os.path.abspath(scene))
@@ -87,6 +88,8 @@ def prepare_scene(scene, work, intervals=None, samples=None, aa_level=None):
             pov["samples"] = samples
         if aa_level:
             pov["aa_level"] = aa_level
+    if cache is not None:
+        doc.setdefault("march", {})["cache"] = cache
     path = os.path.join(work, os.path.basename(scene))
     with open(path, "w") as f:
         json.dump(doc, f, indent=1)
@@ -185,8 +188,15 @@ def parse_key_values(text):
 
 def crosscheck(scene, work=None, wisp=None, res=48, bits=16, integrator="pov37",
                tolerance=0.01, amplify=10.0, width=None, height=None,
-               pov_intervals=None, pov_samples=None, pov_aa_level=None, keep=True):
-    """Runs the whole cross-check; returns a dict of metrics and file paths."""
+               pov_intervals=None, pov_samples=None, pov_aa_level=None, keep=True,
+               same_data=True):
+    """Runs the whole cross-check; returns a dict of metrics and file paths.
+
+    same_data: wisp renders procedural volumes from a density cache at the
+    export's resolution (march.cache = res), so both renderers read the same
+    baked voxels and the difference is the renderers'; False renders wisp's
+    procedural density (march.cache "off"), so the difference includes the
+    export's baking."""
     wisp = find_wisp(wisp)
     if shutil.which("povray") is None:
         raise StepError("povray is not installed (Debian: apt-get install povray povray-includes)")
@@ -195,7 +205,8 @@ def crosscheck(scene, work=None, wisp=None, res=48, bits=16, integrator="pov37",
     name = os.path.splitext(os.path.basename(scene))[0]
     w0, h0 = image_size(scene)
     w, h = width or w0, height or h0
-    local = prepare_scene(scene, work, pov_intervals, pov_samples, pov_aa_level)
+    local = prepare_scene(scene, work, pov_intervals, pov_samples, pov_aa_level,
+                          cache=res if same_data else "off")
     pov = os.path.join(work, name + ".pov")
     _, t_export = run([wisp, "export-pov", local, "-o", pov, "--res", str(res), "--bits",
                        str(bits), "--width", str(w), "--height", str(h), "-q"],
@@ -279,6 +290,9 @@ def main(argv=None):
                     help="fail below this fraction of pixels within tolerance")
     ap.add_argument("--allow-warnings", action="store_true",
                     help="do not fail on POV-Ray warnings")
+    ap.add_argument("--procedural", action="store_true",
+                    help="wisp renders procedural volumes from their functions (march.cache "
+                         "off) rather than from a cache at --res, the voxels POV-Ray reads")
     ap.add_argument("--json", action="store_true", help="print the result as JSON")
     args = ap.parse_args(argv)
     try:
@@ -286,7 +300,7 @@ def main(argv=None):
                        bits=args.bits, integrator=args.integrator, tolerance=args.tolerance,
                        amplify=args.amplify, width=args.width, height=args.height,
                        pov_intervals=args.pov_intervals, pov_samples=args.pov_samples,
-                       pov_aa_level=args.pov_aa_level)
+                       pov_aa_level=args.pov_aa_level, same_data=not args.procedural)
     except (StepError, OSError, ValueError) as e:
         print("crosscheck: %s" % e, file=sys.stderr)
         return 2

@@ -40,6 +40,11 @@
 /* A shadow ray stops in a volume once exp(-od) < 1e-5 in every channel. */
 #define MARCH_SHADOW_OPAQUE 11.5f
 
+/* Clamp to [lo, hi] with NaN going to lo, as fminf(fmaxf(x, lo), hi);
+ * written as compares because without -ffinite-math-only GCC calls libm's
+ * fminf/fmaxf, a function call per coordinate in the hottest loop. */
+static inline float clamp_to(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
+
 static float clamp_coef(float x) { return isfinite(x) && x > 0.0f ? x : 0.0f; }
 static vec3 clamp_v(vec3 v) { return v3(clamp_coef(v.x), clamp_coef(v.y), clamp_coef(v.z)); }
 
@@ -112,11 +117,47 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
     return WISP_STATUS_OK;
 }
 
+int march_cache_res(const march_ctx *mc, size_t v)
+{
+    const march_volume *mv = &mc->volumes[v];
+    int setting = mc->scene->march.cache_res;
+    if (setting < 0 || !march_cache_wanted(mv->vol))
+        return 0;
+    if (setting > 0)
+        return setting;
+    if (mc->integrator == WISP_INTEGRATOR_POV37)
+        return MARCH_CACHE_POV37_RES;
+    /* exact: a voxel per view step along the longest side */
+    vec3 size = v3_sub(mv->box.max, mv->box.min);
+    float longest = fmaxf(size.x, fmaxf(size.y, size.z));
+    float r = ceilf(longest / mv->step);
+    return isfinite(r) && r >= 1.0f && r <= (float)MARCH_CACHE_MAX_AUTO ? (int)r : 0;
+}
+
+wisp_status march_ctx_cache(march_ctx *mc, wisp_progress_fn progress, void *user)
+{
+    for (size_t v = 0; v < mc->volume_count; v++) {
+        march_volume *mv = &mc->volumes[v];
+        int res = march_cache_res(mc, v);
+        if (!res)
+            continue;
+        wisp_status s = march_cache_build(&mv->cache, mv->vol, res, mc->time, progress, user);
+        if (s != WISP_STATUS_OK)
+            return s;
+        if (mv->cache.node && mc->scene->march.skip &&
+            !march_skip_from_cache(&mv->skip, &mv->cache, mv->box))
+            return wisp_fail(mc->scene->ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
+    }
+    return WISP_STATUS_OK;
+}
+
 void march_ctx_release(march_ctx *mc)
 {
     if (mc->volumes)
-        for (size_t v = 0; v < mc->volume_count; v++)
+        for (size_t v = 0; v < mc->volume_count; v++) {
             march_skip_release(&mc->volumes[v].skip);
+            march_cache_release(&mc->volumes[v].cache);
+        }
     free(mc->volumes);
     free(mc->lights);
     mc->volumes = NULL;
@@ -225,9 +266,9 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
          * as single points, density.h, so packing changes nothing). */
         size_t k = 0;
         for (size_t i = 0; i < m; i++) {
-            float px = fminf(fmaxf(x[i0 + i], b.min.x), b.max.x);
-            float py = fminf(fmaxf(y[i0 + i], b.min.y), b.max.y);
-            float pz = fminf(fmaxf(z[i0 + i], b.min.z), b.max.z);
+            float px = clamp_to(x[i0 + i], b.min.x, b.max.x);
+            float py = clamp_to(y[i0 + i], b.min.y, b.max.y);
+            float pz = clamp_to(z[i0 + i], b.min.z, b.max.z);
             if (sk->empty && march_skip_empty(sk, px, py, pz)) {
                 out[i0 + i] = 0.0f;
                 continue;
@@ -240,7 +281,10 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
         sc->count.skipped_samples += m - k;
         if (k == 0)
             continue;
-        if (v->model->density_batch) {
+        if (mv->cache.node) {
+            for (size_t i = 0; i < k; i++)
+                cd[i] = march_cache_sample(&mv->cache, cx[i], cy[i], cz[i]);
+        } else if (v->model->density_batch) {
             v->model->density_batch(v, k, cx, cy, cz, mc->time, cd);
         } else {
             for (size_t i = 0; i < k; i++)
@@ -547,7 +591,9 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u)
             size_t cn = nsteps - c0 < MARCH_CHUNK ? nsteps - c0 : MARCH_CHUNK;
             for (size_t i = 0; i < cn; i++) {
                 float kf = (float)(c0 + i);
-                float lo = fmaxf(a, a + (kf - 1.0f + u) * ds), hi = fminf(b, a + (kf + u) * ds);
+                float lo = a + (kf - 1.0f + u) * ds, hi = a + (kf + u) * ds;
+                lo = lo > a ? lo : a; /* fmaxf, fminf: finite here */
+                hi = hi < b ? hi : b;
                 len[i] = hi > lo ? hi - lo : 0.0f;
                 float t = 0.5f * (lo + hi);
                 sc->x[i] = o.x + d.x * t;

@@ -29,6 +29,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "march_cache.h"
 #include "march_skip.h"
 #include "scene.h"
 #include "solid.h"
@@ -52,6 +53,7 @@ typedef struct march_volume {
     float step;           /* exact integrator: view step (metres) */
     float shadow_step;    /* exact integrator: shadow-ray step (metres) */
     march_skip skip;      /* empty cells (march_skip.h); skip.empty NULL: none */
+    march_cache cache;    /* baked density (march_cache.h); cache.node NULL: the model */
 } march_volume;
 
 typedef struct march_light {
@@ -120,6 +122,16 @@ typedef struct march_scratch {
 wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrator integrator,
                            float time);
 void march_ctx_release(march_ctx *mc);
+/* Bakes the density caches (march_cache.h) of the volumes that want one,
+ * at march.cache's resolution, and rebuilds their empty-cell grids from the
+ * caches; in parallel (the context's threads).  progress is polled for a
+ * cancel.  Called once after march_ctx_init; without it every density comes
+ * from the models.  Returns CANCELLED or OUT_OF_MEMORY (message on the
+ * scene's context). */
+wisp_status march_ctx_cache(march_ctx *mc, wisp_progress_fn progress, void *user);
+/* The cache resolution march_ctx_cache uses for volume v: voxels along the
+ * longest side, 0 for none. */
+int march_cache_res(const march_ctx *mc, size_t v);
 /* Per-thread scratch; returns 0 on allocation failure. */
 int march_scratch_init(march_scratch *sc, const march_ctx *mc);
 void march_scratch_release(march_scratch *sc);
@@ -139,7 +151,8 @@ float march_phase(phase_type type, float g, float alpha);
 /* Density of volume mv at n points (x, y, z), batched; NaN and negative
  * values become 0, infinities are clamped (nothing non-finite enters the
  * integrals).  Points in empty cells of mv->skip get 0 without a model
- * call (the same value the model would give, march_skip.h). */
+ * call (the same value the model would give, march_skip.h).  A volume with
+ * a cache reads the cache instead of the model (march_cache.h). */
 void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, size_t n,
                    const float *x, const float *y, const float *z, float *out);
 

@@ -5,53 +5,53 @@
  * march_ctx_init, once per render. */
 #include "march_skip.h"
 
+#include "march_cache.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-int march_skip_build(march_skip *sk, const wisp_volume *v, aabb box, float t)
+/* Cell counts over box: MARCH_SKIP_RES along the longest side.  Returns 0
+ * for a degenerate box (no skipping). */
+static int skip_dims(march_skip *sk, aabb box)
 {
-    memset(sk, 0, sizeof *sk);
-    if (!v->model->max_density)
-        return 1;
     vec3 size = v3_sub(box.max, box.min);
     float longest = fmaxf(size.x, fmaxf(size.y, size.z));
     if (!(longest > 0.0f) || !isfinite(longest))
-        return 1;
+        return 0;
     float sz[3] = {size.x, size.y, size.z};
     for (int a = 0; a < 3; a++) {
         int n = (int)ceilf(MARCH_SKIP_RES * sz[a] / longest);
         sk->n[a] = n < 1 ? 1 : n > MARCH_SKIP_RES ? MARCH_SKIP_RES : n;
     }
-    size_t cells = (size_t)sk->n[0] * (size_t)sk->n[1] * (size_t)sk->n[2];
-    unsigned char *e = calloc(cells, 1);
-    if (!e)
-        return 0;
+    return 1;
+}
+
+/* Cell (i, j, k) of box, grown by 1% of a cell: a sample is assigned to a
+ * cell by a float floor that can disagree with the cell's float bounds by a
+ * rounding error, and the margin keeps the cell's bound covering every
+ * point mapped to it. */
+static aabb skip_cell(const march_skip *sk, aabb box, int i, int j, int k)
+{
+    vec3 size = v3_sub(box.max, box.min);
     vec3 cell = v3(size.x / (float)sk->n[0], size.y / (float)sk->n[1], size.z / (float)sk->n[2]);
-    /* A sample is assigned to a cell by a float floor that can disagree
-     * with the cell's float bounds by a rounding error; growing each cell
-     * by 1% of its size (and the box's own ulps) keeps the bound covering
-     * every point mapped to it. */
     vec3 margin = v3_scale(cell, 0.01f);
-    for (int k = 0; k < sk->n[2]; k++)
-        for (int j = 0; j < sk->n[1]; j++)
-            for (int i = 0; i < sk->n[0]; i++) {
-                aabb c;
-                c.min = v3(box.min.x + cell.x * (float)i, box.min.y + cell.y * (float)j,
-                           box.min.z + cell.z * (float)k);
-                c.max = v3_add(c.min, cell);
-                c.min = v3_sub(c.min, margin);
-                c.max = v3_add(c.max, margin);
-                float m = v->model->max_density(v, c, t);
-                /* NaN is not provably empty */
-                if (m <= 0.0f) {
-                    e[((size_t)k * (size_t)sk->n[1] + (size_t)j) * (size_t)sk->n[0] + (size_t)i] = 1;
-                    sk->empty_cells++;
-                }
-            }
+    aabb c;
+    c.min = v3(box.min.x + cell.x * (float)i, box.min.y + cell.y * (float)j,
+               box.min.z + cell.z * (float)k);
+    c.max = v3_add(c.min, cell);
+    c.min = v3_sub(c.min, margin);
+    c.max = v3_add(c.max, margin);
+    return c;
+}
+
+/* Keeps the flags e (NULL when no cell is empty) with their mapping. */
+static void skip_finish(march_skip *sk, unsigned char *e, aabb box)
+{
+    vec3 size = v3_sub(box.max, box.min);
     if (sk->empty_cells == 0) {
         free(e);
-        return 1;
+        return;
     }
     sk->empty = e;
     sk->origin = box.min;
@@ -59,6 +59,73 @@ int march_skip_build(march_skip *sk, const wisp_volume *v, aabb box, float t)
     if (!(size.x > 0.0f)) sk->inv_cell.x = 0.0f;
     if (!(size.y > 0.0f)) sk->inv_cell.y = 0.0f;
     if (!(size.z > 0.0f)) sk->inv_cell.z = 0.0f;
+}
+
+#define SKIP_AT(sk, i, j, k) \
+    (((size_t)(k) * (size_t)(sk)->n[1] + (size_t)(j)) * (size_t)(sk)->n[0] + (size_t)(i))
+
+int march_skip_build(march_skip *sk, const wisp_volume *v, aabb box, float t)
+{
+    memset(sk, 0, sizeof *sk);
+    if (!v->model->max_density || !skip_dims(sk, box))
+        return 1;
+    size_t cells = (size_t)sk->n[0] * (size_t)sk->n[1] * (size_t)sk->n[2];
+    unsigned char *e = calloc(cells, 1);
+    if (!e)
+        return 0;
+    for (int k = 0; k < sk->n[2]; k++)
+        for (int j = 0; j < sk->n[1]; j++)
+            for (int i = 0; i < sk->n[0]; i++) {
+                float m = v->model->max_density(v, skip_cell(sk, box, i, j, k), t);
+                /* NaN is not provably empty */
+                if (m <= 0.0f) {
+                    e[SKIP_AT(sk, i, j, k)] = 1;
+                    sk->empty_cells++;
+                }
+            }
+    skip_finish(sk, e, box);
+    return 1;
+}
+
+/* Node range [lo, hi] on one axis that trilinear reads at coordinates in
+ * [a, b] touch. */
+static void node_range(float a, float b, float origin, float inv_h, int n, int *lo, int *hi)
+{
+    float ua = (a - origin) * inv_h, ub = (b - origin) * inv_h;
+    int i0 = (int)floorf(ua), i1 = (int)floorf(ub) + 1;
+    *lo = i0 < 0 ? 0 : i0 > n - 1 ? n - 1 : i0;
+    *hi = i1 < 0 ? 0 : i1 > n - 1 ? n - 1 : i1;
+}
+
+int march_skip_from_cache(march_skip *sk, const march_cache *c, aabb box)
+{
+    march_skip_release(sk);
+    if (!c->node || !skip_dims(sk, box))
+        return 1;
+    size_t cells = (size_t)sk->n[0] * (size_t)sk->n[1] * (size_t)sk->n[2];
+    unsigned char *e = calloc(cells, 1);
+    if (!e)
+        return 0;
+    const size_t sy = (size_t)c->n[0], sz = sy * (size_t)c->n[1];
+    for (int k = 0; k < sk->n[2]; k++)
+        for (int j = 0; j < sk->n[1]; j++)
+            for (int i = 0; i < sk->n[0]; i++) {
+                aabb cb = skip_cell(sk, box, i, j, k);
+                int x0, x1, y0, y1, z0, z1;
+                node_range(cb.min.x, cb.max.x, c->origin.x, c->inv_h.x, c->n[0], &x0, &x1);
+                node_range(cb.min.y, cb.max.y, c->origin.y, c->inv_h.y, c->n[1], &y0, &y1);
+                node_range(cb.min.z, cb.max.z, c->origin.z, c->inv_h.z, c->n[2], &z0, &z1);
+                int empty = 1;
+                for (int z = z0; z <= z1 && empty; z++)
+                    for (int y = y0; y <= y1 && empty; y++)
+                        for (int x = x0; x <= x1 && empty; x++)
+                            empty = c->node[(size_t)x + sy * (size_t)y + sz * (size_t)z] == 0.0f;
+                if (empty) {
+                    e[SKIP_AT(sk, i, j, k)] = 1;
+                    sk->empty_cells++;
+                }
+            }
+    skip_finish(sk, e, box);
     return 1;
 }
 

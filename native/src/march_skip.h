@@ -33,6 +33,13 @@ typedef struct march_skip {
  * allocation failure; a model without max_density (or a grid with no empty
  * cell) leaves sk->empty NULL, which means "evaluate everywhere". */
 int march_skip_build(march_skip *sk, const wisp_volume *v, aabb box, float t);
+/* The same from a volume's density cache (march_cache.h), which the marcher
+ * reads instead of the model: a cell is empty when every cache node that a
+ * trilinear read inside it can touch is 0, which is exact for the cache
+ * (and much tighter than a model's analytic bound).  Replaces what sk held;
+ * returns 0 only on allocation failure. */
+struct march_cache;
+int march_skip_from_cache(march_skip *sk, const struct march_cache *c, aabb box);
 void march_skip_release(march_skip *sk);
 
 /* Whether the point (x, y, z), inside the box the grid was built over, lies

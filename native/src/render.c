@@ -125,6 +125,18 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
     }
 
+    /* Issue 6: costly volumes are baked once into density caches before
+     * anything reads a density (the shadow tables included). */
+    st = march_ctx_cache(&mc, progress, user);
+    if (st != WISP_STATUS_OK) {
+        for (int t = 0; t < nthreads; t++)
+            march_scratch_release(&scr[t]);
+        free(scr);
+        march_ctx_release(&mc);
+        wisp_image_destroy(im);
+        return st;
+    }
+
     /* Issue 6: march.shadows "table" replaces shadow rays from volume
      * samples by a lookup in per-light, per-volume transmittance grids. */
     shadow_tables tables = {0};

@@ -88,6 +88,7 @@ void scene_init_defaults(wisp_scene *s)
     s->march.termination = 0.005f;
     s->march.jitter = 1;
     s->march.skip = 1;
+    s->march.cache_res = 0; /* auto: bake costly volumes once per render (march_cache.h) */
     /* POV-Ray 3.7 media defaults (POVRAY.md 3.4). */
     s->march.pov37.intervals = 1;
     s->march.pov37.samples = 10;

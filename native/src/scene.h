@@ -118,6 +118,8 @@ typedef struct march_settings {
     float termination;          /* stop below this transmittance (default 0.005) */
     int jitter;                 /* jittered first step (exact integrator) */
     int skip;                   /* empty-space skipping on (default 1) */
+    int cache_res;              /* density cache (march_cache.h): voxels along the longest
+                                 * side; 0 auto (the default), -1 off */
     march_pov37 pov37;
 } march_settings;
 

@@ -1018,10 +1018,35 @@ static wisp_status rd_step(const json_reader *r, const cJSON *obj, const char *k
     return jr_float(r, obj, "march", key, dst, (jr_range){0, JR_NUM_MAX, 1, 0, "metres, or \"auto\""});
 }
 
+/* The density cache: "auto" (0), "off" (-1) or voxels along the longest
+ * side of each volume's bounds. */
+static wisp_status rd_cache(const json_reader *r, const cJSON *obj, int *dst)
+{
+    const cJSON *it = jr_get(obj, "cache");
+    if (!it)
+        return WISP_STATUS_OK;
+    char p[JR_PATH_MAX];
+    jr_path_key(p, "march", "cache");
+    if (cJSON_IsString(it)) {
+        if (!strcmp(it->valuestring, "auto"))
+            *dst = 0;
+        else if (!strcmp(it->valuestring, "off"))
+            *dst = -1;
+        else
+            return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
+                           "expected \"auto\", \"off\" or a resolution, got \"%.40s\"",
+                           it->valuestring);
+        return WISP_STATUS_OK;
+    }
+    if (!cJSON_IsNumber(it))
+        return jr_type_error(r, p, "\"auto\", \"off\" or a resolution (voxels)", it);
+    return jr_int(r, obj, "march", "cache", dst, 1, 4096);
+}
+
 static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene *s)
 {
     static const char *const keys[] = {"integrator", "step", "shadow_step", "shadows", "table_res",
-                                       "termination", "jitter", "skip", "pov37"};
+                                       "termination", "jitter", "skip", "cache", "pov37"};
     static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold"};
     static const char *const integrators[] = {"exact", "pov37"};
     static const char *const shadows[] = {"rays", "none", "table"};
@@ -1047,6 +1072,8 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
         st = jr_bool(r, jm, "march", "jitter", &m->jitter);
     if (!st)
         st = jr_bool(r, jm, "march", "skip", &m->skip);
+    if (!st)
+        st = rd_cache(r, jm, &m->cache_res);
     const cJSON *jp = jr_get(jm, "pov37");
     if (!st && jp) {
         st = jr_check_object(r, jp, "march.pov37", pkeys, COUNT(pkeys));

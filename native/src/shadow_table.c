@@ -179,7 +179,11 @@ wisp_status shadow_tables_build(shadow_tables *st, const march_ctx *mc, int res,
         shadow_table *t = &st->t[k];
         size_t l = k / nv, v = k % nv;
         if (sweepable(mc, l)) {
-            sweep(mc, scr, l, t, threads);
+            /* A slice of a cached volume is a few thousand cache reads
+             * (tens of microseconds): a barrier per slice would cost more
+             * than it saves, and far more when the machine is busy and a
+             * thread waits for its time slice at every barrier. */
+            sweep(mc, scr, l, t, mc->volumes[0].cache.node ? 1 : threads);
             continue;
         }
         long rows = (long)(t->n[1] * t->n[2]);

@@ -101,6 +101,7 @@ static void test_smallest(wisp_context *ctx)
     CHECK(s->march.step == 0 && s->march.shadow_step == 0);
     CHECK(s->march.shadows == SHADOWS_TABLE && s->march.table_res == 64);
     CHECK(s->march.termination == 0.005f && s->march.jitter == 1 && s->march.skip == 1);
+    CHECK(s->march.cache_res == 0); /* auto */
     CHECK(s->march.pov37.intervals == 1 && s->march.pov37.samples == 10);
     CHECK(s->march.pov37.aa_level == 3 && s->march.pov37.aa_threshold == 0.1f);
     wisp_scene_destroy(s);
@@ -143,7 +144,7 @@ static const char *full_scene =
     "                                     {\"type\": \"blob\", \"center\": [0, 1, 1], \"radius\": 0.5, \"strength\": -0.5}],"
     "              \"params\": {\"displacement\": 0.5}}],"
     " \"march\": {\"integrator\": \"pov37\", \"step\": 0.025, \"shadow_step\": \"auto\", \"shadows\": \"table\","
-    "            \"table_res\": 48, \"termination\": 0.01, \"jitter\": false, \"skip\": false,"
+    "            \"table_res\": 48, \"termination\": 0.01, \"jitter\": false, \"skip\": false, \"cache\": 40,"
     "            \"pov37\": {\"intervals\": 2, \"samples\": 20, \"aa_level\": 4, \"aa_threshold\": 0.05}}}";
 
 static void test_full(wisp_context *ctx)
@@ -248,6 +249,7 @@ static void test_full(wisp_context *ctx)
     CHECK(s->march.step == 0.025f && s->march.shadow_step == 0);
     CHECK(s->march.shadows == SHADOWS_TABLE && s->march.table_res == 48);
     CHECK(s->march.termination == 0.01f && s->march.jitter == 0 && s->march.skip == 0);
+    CHECK(s->march.cache_res == 40);
     CHECK(s->march.pov37.intervals == 2 && s->march.pov37.samples == 20);
     CHECK(s->march.pov37.aa_level == 4 && s->march.pov37.aa_threshold == 0.05f);
     wisp_scene_destroy(s);
@@ -374,6 +376,9 @@ static const struct bad {
     {"{\"march\": {\"integrator\": \"rk4\"}}", WISP_STATUS_INVALID_ARGUMENT, "march.integrator: unknown value \"rk4\""},
     {"{\"march\": {\"step\": 0}}", WISP_STATUS_INVALID_ARGUMENT, "march.step: 0 must be greater than 0"},
     {"{\"march\": {\"step\": \"fast\"}}", WISP_STATUS_INVALID_ARGUMENT, "march.step: expected a length in metres or \"auto\""},
+    {"{\"march\": {\"cache\": \"fast\"}}", WISP_STATUS_INVALID_ARGUMENT, "march.cache: expected \"auto\", \"off\" or a resolution, got \"fast\""},
+    {"{\"march\": {\"cache\": 0}}", WISP_STATUS_INVALID_ARGUMENT, "march.cache: 0 is below the minimum 1"},
+    {"{\"march\": {\"cache\": true}}", WISP_STATUS_INVALID_ARGUMENT, "march.cache: expected \"auto\", \"off\" or a resolution (voxels)"},
     {"{\"march\": {\"termination\": 1}}", WISP_STATUS_INVALID_ARGUMENT, "march.termination: 1 must be less than 1"},
     {"{\"march\": {\"pov37\": {\"samples\": 0}}}", WISP_STATUS_INVALID_ARGUMENT,
      "march.pov37.samples: 0 is below the minimum 1"},
