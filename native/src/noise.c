@@ -21,6 +21,7 @@
 #include "noise.h"
 
 #include <float.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +29,14 @@
 /* Forced inlining: the batch kernels are compiled once per instruction set
  * (target attributes below) and must get their own copy of every helper. */
 #define NOISE_INLINE static inline __attribute__((always_inline))
+
+/* The batch kernels have AVX2 versions on x86 with GCC or clang, chosen at
+ * run time (noise_tables.simd). */
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#define NOISE_HAVE_AVX2 1
+#else
+#define NOISE_HAVE_AVX2 0
+#endif
 
 #ifdef __clang__
 #pragma STDC FP_CONTRACT OFF
@@ -114,10 +123,15 @@ void noise_tables_init(noise_tables *t, uint32_t seed)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2"))
         t->simd = NOISE_SIMD_AVX2;
+    if (t->simd == NOISE_SIMD_AVX2 && __builtin_cpu_supports("avx512f") &&
+        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi"))
+        t->simd = NOISE_SIMD_AVX512;
 #endif
     const char *env = getenv("WISP_NOISE_SIMD");
     if (env && strcmp(env, "0") == 0)
         t->simd = NOISE_SIMD_BASE;
+    if (env && strcmp(env, "1") == 0 && t->simd > NOISE_SIMD_AVX2)
+        t->simd = NOISE_SIMD_AVX2;
 
     /* Perlin 1985: gradients uniform on the unit sphere, by rejection from
      * the cube [-1, 1]^3 (keep points inside the unit ball, not too close
@@ -442,11 +456,29 @@ static inline float basis_k(const noise_tables *t, wisp_noise_basis b, float x, 
 static int octave_lanes(const noise_tables *t, wisp_noise_basis b, int count, float x, float y,
                         float z, float lacunarity, float *v);
 
+#if NOISE_HAVE_AVX2
+/* Improved noise's octaves the same way, on the intrinsics kernel; the
+ * whole of fractal_k for at most 8 octaves. */
+__attribute__((target("avx2"))) static float improved_fractal1_avx2(const noise_tables *t,
+                                                                     int absval, float x, float y,
+                                                                     float z, int n, float frac,
+                                                                     float lacunarity, float gain);
+__attribute__((target("avx512f,avx512bw,avx512vbmi"))) static float improved_fractal1_avx512(
+    const noise_tables *t, int absval, float x, float y, float z, int n, float frac,
+    float lacunarity, float gain);
+#endif
+
 static inline float fractal_k(const noise_tables *t, wisp_noise_basis b, int absval, float x,
                               float y, float z, float octaves, float lacunarity, float gain)
 {
     int n = (int)octaves;
     float frac = octaves - (float)n;
+#if NOISE_HAVE_AVX2
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX512 && n + (frac > 0.0f) <= 16)
+        return improved_fractal1_avx512(t, absval, x, y, z, n, frac, lacunarity, gain);
+    if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2 && n + (frac > 0.0f) <= 8)
+        return improved_fractal1_avx2(t, absval, x, y, z, n, frac, lacunarity, gain);
+#endif
     float lv[8];
     if (octave_lanes(t, b, n + (frac > 0.0f), x, y, z, lacunarity, lv)) {
         /* The sum below, term for term. */
@@ -532,11 +564,6 @@ float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_f
 
 #define NOISE_CHUNK 16
 
-#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
-#define NOISE_HAVE_AVX2 1
-#else
-#define NOISE_HAVE_AVX2 0
-#endif
 
 #define CHUNK_ARGS                                                                          \
     const noise_tables *t, const float *restrict x, const float *restrict y,                \
@@ -552,22 +579,472 @@ float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_f
 #define DEFINE_CHUNK_AVX2(NAME)
 #endif
 
-#define DEFINE_CHUNK(NAME, CORE)                                                            \
+#define DEFINE_CHUNK_BASE(NAME, CORE)                                                       \
     NOISE_INLINE void NAME##_body(CHUNK_ARGS)                                               \
     {                                                                                       \
         for (int i = 0; i < NOISE_CHUNK; i++)                                               \
             out[i] = CORE(t, x[i], y[i], z[i]);                                             \
     }                                                                                       \
-    static void NAME##_base(CHUNK_ARGS) { NAME##_body(t, x, y, z, out); }                   \
+    static void NAME##_base(CHUNK_ARGS) { NAME##_body(t, x, y, z, out); }
+
+#define DEFINE_CHUNK(NAME, CORE)                                                            \
+    DEFINE_CHUNK_BASE(NAME, CORE)                                                           \
     DEFINE_CHUNK_AVX2(NAME)
 
-DEFINE_CHUNK(improved_chunk, improved_core_lanes)
+/* Improved noise's AVX2 chunk is written with intrinsics (below). */
+DEFINE_CHUNK_BASE(improved_chunk, improved_core_lanes)
 DEFINE_CHUNK(perlin1985_chunk, perlin1985_core)
 DEFINE_CHUNK(lattice_chunk, lattice_core)
 
+/* ---- improved noise, AVX2 intrinsics -------------------------------------
+ *
+ * improved_core_g on 8 lanes, written out so that every lane performs the
+ * scalar kernel's float operations in the same order (hence the same bits):
+ * floor_split, fade_quintic, g_x x + g_y y + g_z z with the table's rows,
+ * the seven lerps, clamp_unit.  What differs is only how integers are
+ * fetched:
+ * - perm is read as bytes with one 32-bit gather per pair: the word at byte
+ *   i holds perm[i] and perm[i + 1] (perm_tail pads the last read), so the
+ *   14 table reads of a point cost 7 gathers;
+ * - the gradient rows come from in-register permutes (vpermps over 8 rows,
+ *   picked by bit 3), not from memory: only the hash's low 4 bits matter,
+ *   so a pair word needs no masking. */
+#if NOISE_HAVE_AVX2
+#include <immintrin.h>
+
+#define AVX2_INLINE static inline __attribute__((target("avx2"), always_inline))
+
+_Static_assert(offsetof(noise_tables, perm_tail) == offsetof(noise_tables, perm) + 512,
+               "perm_tail must follow perm: the pair gathers read past perm[511]");
+
+AVX2_INLINE __m256 avx2_lerp(__m256 t, __m256 a, __m256 b)
+{
+    return _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a)));
+}
+
+/* fade_quintic: t * t * t * (t * (t * 6 - 15) + 10), left to right. */
+AVX2_INLINE __m256 avx2_fade(__m256 t)
+{
+    __m256 t3 = _mm256_mul_ps(_mm256_mul_ps(t, t), t);
+    __m256 q = _mm256_sub_ps(_mm256_mul_ps(t, _mm256_set1_ps(6.0f)), _mm256_set1_ps(15.0f));
+    q = _mm256_add_ps(_mm256_mul_ps(t, q), _mm256_set1_ps(10.0f));
+    return _mm256_mul_ps(t3, q);
+}
+
+/* floor_split: i = (int)x, minus 1 where (float)i > x; frac = x - (float)i
+ * ((float)(i - 1) = (float)i - 1 exactly for |x| < 2^24). */
+AVX2_INLINE __m256i avx2_floor_split(__m256 x, __m256 *frac)
+{
+    __m256i i = _mm256_cvttps_epi32(x);
+    __m256 fi = _mm256_cvtepi32_ps(i);
+    __m256 gt = _mm256_cmp_ps(fi, x, _CMP_GT_OQ);
+    i = _mm256_add_epi32(i, _mm256_castps_si256(gt));
+    fi = _mm256_sub_ps(fi, _mm256_and_ps(gt, _mm256_set1_ps(1.0f)));
+    *frac = _mm256_sub_ps(x, fi);
+    return i;
+}
+
+/* grad02_table[h & 15] . (x, y, z).  Columns by rows 0-7 | 8-15:
+ *   g_x: +-1 by bit 0 | 0 0 0 0 1 0 -1 0
+ *   g_y: 1 1 -1 -1 0 0 0 0 | +-1 by bit 0
+ *   g_z: 0 0 0 0 1 1 -1 -1 | 1 1 -1 -1 0 1 0 -1
+ * (vpermps reads bits 0-2 of the index; blendv reads bit 3 moved to bit 31). */
+AVX2_INLINE __m256 avx2_grad(__m256i h, __m256 x, __m256 y, __m256 z)
+{
+    const __m256 gxh = _mm256_setr_ps(0, 0, 0, 0, 1, 0, -1, 0);
+    const __m256 gyl = _mm256_setr_ps(1, 1, -1, -1, 0, 0, 0, 0);
+    const __m256 gzl = _mm256_setr_ps(0, 0, 0, 0, 1, 1, -1, -1);
+    const __m256 gzh = _mm256_setr_ps(1, 1, -1, -1, 0, 1, 0, -1);
+    __m256 pm = _mm256_xor_ps(_mm256_set1_ps(1.0f), _mm256_castsi256_ps(_mm256_slli_epi32(h, 31)));
+    __m256 hi = _mm256_castsi256_ps(_mm256_slli_epi32(h, 28));
+    __m256 gx = _mm256_blendv_ps(pm, _mm256_permutevar8x32_ps(gxh, h), hi);
+    __m256 gy = _mm256_blendv_ps(_mm256_permutevar8x32_ps(gyl, h), pm, hi);
+    __m256 gz = _mm256_blendv_ps(_mm256_permutevar8x32_ps(gzl, h),
+                                 _mm256_permutevar8x32_ps(gzh, h), hi);
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(gx, x), _mm256_mul_ps(gy, y)),
+                         _mm256_mul_ps(gz, z));
+}
+
+/* The pair word at byte index i: perm[i] in bits 0-7, perm[i + 1] in 8-15. */
+AVX2_INLINE __m256i avx2_pair(const noise_tables *t, __m256i i)
+{
+    return _mm256_i32gather_epi32((const int *)(const void *)t->perm, i, 1);
+}
+
+/* improved_core on 8 wrapped lanes. */
+AVX2_INLINE __m256 avx2_improved(const noise_tables *t, __m256 x, __m256 y, __m256 z)
+{
+    const __m256i m255 = _mm256_set1_epi32(255);
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256 fx, fy, fz;
+    __m256i X = _mm256_and_si256(avx2_floor_split(x, &fx), m255);
+    __m256i Y = _mm256_and_si256(avx2_floor_split(y, &fy), m255);
+    __m256i Z = _mm256_and_si256(avx2_floor_split(z, &fz), m255);
+    __m256 u = avx2_fade(fx), v = avx2_fade(fy), w = avx2_fade(fz);
+    __m256i pX = avx2_pair(t, X);
+    __m256i A = _mm256_add_epi32(_mm256_and_si256(pX, m255), Y);
+    __m256i B = _mm256_add_epi32(_mm256_and_si256(_mm256_srli_epi32(pX, 8), m255), Y);
+    __m256i pA = avx2_pair(t, A), pB = avx2_pair(t, B);
+    __m256i AA = _mm256_add_epi32(_mm256_and_si256(pA, m255), Z);
+    __m256i AB = _mm256_add_epi32(_mm256_and_si256(_mm256_srli_epi32(pA, 8), m255), Z);
+    __m256i BA = _mm256_add_epi32(_mm256_and_si256(pB, m255), Z);
+    __m256i BB = _mm256_add_epi32(_mm256_and_si256(_mm256_srli_epi32(pB, 8), m255), Z);
+    __m256i hAA = avx2_pair(t, AA), hAB = avx2_pair(t, AB);
+    __m256i hBA = avx2_pair(t, BA), hBB = avx2_pair(t, BB);
+    __m256 gx = _mm256_sub_ps(fx, one), gy = _mm256_sub_ps(fy, one), gz = _mm256_sub_ps(fz, one);
+    __m256 n0 = avx2_lerp(v, avx2_lerp(u, avx2_grad(hAA, fx, fy, fz), avx2_grad(hBA, gx, fy, fz)),
+                          avx2_lerp(u, avx2_grad(hAB, fx, gy, fz), avx2_grad(hBB, gx, gy, fz)));
+    __m256 n1 = avx2_lerp(v,
+                          avx2_lerp(u, avx2_grad(_mm256_srli_epi32(hAA, 8), fx, fy, gz),
+                                    avx2_grad(_mm256_srli_epi32(hBA, 8), gx, fy, gz)),
+                          avx2_lerp(u, avx2_grad(_mm256_srli_epi32(hAB, 8), fx, gy, gz),
+                                    avx2_grad(_mm256_srli_epi32(hBB, 8), gx, gy, gz)));
+    __m256 n = avx2_lerp(w, n0, n1);
+    /* clamp_unit, for the finite values the kernel produces */
+    return _mm256_min_ps(_mm256_max_ps(n, _mm256_set1_ps(-1.0f)), one);
+}
+
+/* Lanes not all inside (-2^24, 2^24) (or not finite) need wrap_coord. */
+AVX2_INLINE int avx2_needs_wrap(__m256 x, __m256 y, __m256 z)
+{
+    const __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    const __m256 lim = _mm256_set1_ps(16777216.0f);
+    __m256 ok = _mm256_and_ps(_mm256_cmp_ps(_mm256_and_ps(x, absmask), lim, _CMP_LT_OQ),
+                              _mm256_cmp_ps(_mm256_and_ps(y, absmask), lim, _CMP_LT_OQ));
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(_mm256_and_ps(z, absmask), lim, _CMP_LT_OQ));
+    return _mm256_movemask_ps(ok) != 0xff;
+}
+
+/* wrap_coord on each lane (the rare slow path). */
+__attribute__((target("avx2"), noinline)) static void avx2_wrap(__m256 *x, __m256 *y, __m256 *z)
+{
+    float a[3][8];
+    _mm256_storeu_ps(a[0], *x);
+    _mm256_storeu_ps(a[1], *y);
+    _mm256_storeu_ps(a[2], *z);
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 8; i++)
+            a[k][i] = wrap_coord(a[k][i]);
+    *x = _mm256_loadu_ps(a[0]);
+    *y = _mm256_loadu_ps(a[1]);
+    *z = _mm256_loadu_ps(a[2]);
+}
+
+/* The chunk kernel on already wrapped lanes (chunk_basis). */
+__attribute__((target("avx2"))) static void improved_chunk_avx2(CHUNK_ARGS)
+{
+    for (int i = 0; i < NOISE_CHUNK; i += 8)
+        _mm256_storeu_ps(out + i, avx2_improved(t, _mm256_loadu_ps(x + i), _mm256_loadu_ps(y + i),
+                                                _mm256_loadu_ps(z + i)));
+}
+
+/* fractal_k for improved noise at one point, its (at most 8) octaves as the
+ * lanes: lane i is the point times lacunarity^i (the repeated product). */
+__attribute__((target("avx2"))) static float improved_fractal1_avx2(const noise_tables *t,
+                                                                     int absval, float x, float y,
+                                                                     float z, int n, float frac,
+                                                                     float lacunarity, float gain)
+{
+    float fr[8], lv[8];
+    const int count = n + (frac > 0.0f);
+    float freq = 1.0f;
+    for (int i = 0; i < 8; i++) {
+        fr[i] = i < count ? freq : 0.0f;
+        freq *= lacunarity;
+    }
+    __m256 f = _mm256_loadu_ps(fr);
+    __m256 px = _mm256_mul_ps(_mm256_set1_ps(x), f);
+    __m256 py = _mm256_mul_ps(_mm256_set1_ps(y), f);
+    __m256 pz = _mm256_mul_ps(_mm256_set1_ps(z), f);
+    if (avx2_needs_wrap(px, py, pz))
+        avx2_wrap(&px, &py, &pz);
+    _mm256_storeu_ps(lv, avx2_improved(t, px, py, pz));
+    float sum = 0.0f, amp = 1.0f;
+    for (int i = 0; i < n; i++) {
+        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
+        amp *= gain;
+    }
+    if (frac > 0.0f)
+        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
+    if (!(fabsf(sum) <= FLT_MAX))
+        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
+    return sum;
+}
+
+/* fractal_batch for improved noise: 8 points per vector, every octave on the
+ * same registers (no chunk arrays), the sums as the single-point loop takes
+ * them: sum += amp v, and (frac amp) v for a fractional last octave. */
+__attribute__((target("avx2"))) static void improved_fractal_batch_avx2(
+    const noise_tables *t, int absval, size_t n, const float *x, const float *y, const float *z,
+    int no, float frac, float lacunarity, float gain, float *out)
+{
+    const __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    for (size_t i0 = 0; i0 < n; i0 += 8) {
+        size_t m = n - i0 < 8 ? n - i0 : 8;
+        __m256 x0, y0, z0;
+        if (m == 8) {
+            x0 = _mm256_loadu_ps(x + i0);
+            y0 = _mm256_loadu_ps(y + i0);
+            z0 = _mm256_loadu_ps(z + i0);
+        } else {
+            float a[3][8] = {{0}};
+            memcpy(a[0], x + i0, m * sizeof(float));
+            memcpy(a[1], y + i0, m * sizeof(float));
+            memcpy(a[2], z + i0, m * sizeof(float));
+            x0 = _mm256_loadu_ps(a[0]);
+            y0 = _mm256_loadu_ps(a[1]);
+            z0 = _mm256_loadu_ps(a[2]);
+        }
+        __m256 sum = _mm256_setzero_ps();
+        float amp = 1.0f, freq = 1.0f;
+        for (int o = 0; o <= no; o++) {
+            if (o == no && !(frac > 0.0f))
+                break;
+            __m256 fv = _mm256_set1_ps(freq);
+            __m256 px = _mm256_mul_ps(x0, fv), py = _mm256_mul_ps(y0, fv),
+                   pz = _mm256_mul_ps(z0, fv);
+            if (avx2_needs_wrap(px, py, pz))
+                avx2_wrap(&px, &py, &pz);
+            __m256 v = avx2_improved(t, px, py, pz);
+            if (absval)
+                v = _mm256_and_ps(v, absmask);
+            if (o < no) {
+                sum = _mm256_add_ps(sum, _mm256_mul_ps(_mm256_set1_ps(amp), v));
+                amp *= gain;
+                freq *= lacunarity;
+            } else {
+                sum = _mm256_add_ps(sum, _mm256_mul_ps(_mm256_set1_ps(frac * amp), v));
+            }
+        }
+        float s[8];
+        _mm256_storeu_ps(s, sum);
+        for (size_t l = 0; l < m; l++) {
+            if (!(fabsf(s[l]) <= FLT_MAX))
+                s[l] = isnan(s[l]) ? 0.0f : copysignf(FLT_MAX, s[l]);
+            out[i0 + l] = s[l];
+        }
+    }
+}
+#endif
+
+/* ---- improved noise, AVX-512 (F, BW, VBMI) intrinsics ----------------------
+ *
+ * The same float operations again, on 16 lanes, with no gathers: the 256
+ * bytes of perm sit in four registers and vpermi2b looks up 64 bytes at a
+ * time (two 128-byte halves, picked by bit 7 of the index).  Each 32-bit lane
+ * carries four byte indices, so a point's 14 reads cost 4 lookups:
+ * [X, X+1], then [A, A+1, B, B+1], then [AA, AA+1, AB, AB+1] and
+ * [BA, BA+1, BB, BB+1], with the additions done bytewise.  Bytewise sums
+ * wrap modulo 256, which changes nothing: perm[i + 256] = perm[i].  The
+ * gradient columns are 16-entry vpermps tables indexed by the hash's low
+ * 4 bits, the rows of grad02_table. */
+#if NOISE_HAVE_AVX2
+#define AVX512_TARGET "avx512f,avx512bw,avx512vbmi"
+#define AVX512_INLINE static inline __attribute__((target(AVX512_TARGET), always_inline))
+
+typedef struct perm512 {
+    __m512i q[4]; /* perm[0..255] */
+} perm512;
+
+AVX512_INLINE perm512 avx512_perm(const noise_tables *t)
+{
+    perm512 p;
+    for (int k = 0; k < 4; k++)
+        p.q[k] = _mm512_loadu_si512((const void *)(t->perm + 64 * k));
+    return p;
+}
+
+/* perm[b] for every byte b of idx. */
+AVX512_INLINE __m512i avx512_lookup(const perm512 *p, __m512i idx)
+{
+    __m512i lo = _mm512_permutex2var_epi8(p->q[0], idx, p->q[1]);
+    __m512i hi = _mm512_permutex2var_epi8(p->q[2], idx, p->q[3]);
+    return _mm512_mask_blend_epi8(_mm512_movepi8_mask(idx), lo, hi);
+}
+
+AVX512_INLINE __m512 avx512_lerp(__m512 t, __m512 a, __m512 b)
+{
+    return _mm512_add_ps(a, _mm512_mul_ps(t, _mm512_sub_ps(b, a)));
+}
+
+AVX512_INLINE __m512 avx512_fade(__m512 t)
+{
+    __m512 t3 = _mm512_mul_ps(_mm512_mul_ps(t, t), t);
+    __m512 q = _mm512_sub_ps(_mm512_mul_ps(t, _mm512_set1_ps(6.0f)), _mm512_set1_ps(15.0f));
+    q = _mm512_add_ps(_mm512_mul_ps(t, q), _mm512_set1_ps(10.0f));
+    return _mm512_mul_ps(t3, q);
+}
+
+AVX512_INLINE __m512i avx512_floor_split(__m512 x, __m512 *frac)
+{
+    __m512i i = _mm512_cvttps_epi32(x);
+    __m512 fi = _mm512_cvtepi32_ps(i);
+    __mmask16 gt = _mm512_cmp_ps_mask(fi, x, _CMP_GT_OQ);
+    i = _mm512_mask_sub_epi32(i, gt, i, _mm512_set1_epi32(1));
+    fi = _mm512_mask_sub_ps(fi, gt, fi, _mm512_set1_ps(1.0f));
+    *frac = _mm512_sub_ps(x, fi);
+    return i;
+}
+
+AVX512_INLINE __m512 avx512_grad(__m512i h, __m512 x, __m512 y, __m512 z)
+{
+    const __m512 gx = _mm512_setr_ps(1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0);
+    const __m512 gy = _mm512_setr_ps(1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1);
+    const __m512 gz = _mm512_setr_ps(0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1);
+    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_permutexvar_ps(h, gx), x),
+                                       _mm512_mul_ps(_mm512_permutexvar_ps(h, gy), y)),
+                         _mm512_mul_ps(_mm512_permutexvar_ps(h, gz), z));
+}
+
+AVX512_INLINE __m512 avx512_improved(const perm512 *p, __m512 x, __m512 y, __m512 z)
+{
+    /* vpshufb patterns within each 128-bit lane: byte 0 of each 32-bit lane
+     * four times; bytes 0 0 1 1; bytes 2 2 3 3. */
+    const __m512i bc0 = _mm512_set4_epi32(0x0c0c0c0c, 0x08080808, 0x04040404, 0x00000000);
+    const __m512i s0011 = _mm512_set4_epi32(0x0d0d0c0c, 0x09090808, 0x05050404, 0x01010000);
+    const __m512i s2233 = _mm512_set4_epi32(0x0f0f0e0e, 0x0b0b0a0a, 0x07070606, 0x03030202);
+    const __m512i c01 = _mm512_set1_epi32(0x00000100), c0101 = _mm512_set1_epi32(0x01000100);
+    const __m512 one = _mm512_set1_ps(1.0f);
+    __m512 fx, fy, fz;
+    __m512i X = _mm512_shuffle_epi8(avx512_floor_split(x, &fx), bc0);
+    __m512i Y = _mm512_shuffle_epi8(avx512_floor_split(y, &fy), bc0);
+    __m512i Z = _mm512_shuffle_epi8(avx512_floor_split(z, &fz), bc0);
+    __m512 u = avx512_fade(fx), v = avx512_fade(fy), w = avx512_fade(fz);
+    __m512i r1 = avx512_lookup(p, _mm512_add_epi8(X, c01));
+    __m512i r2 = avx512_lookup(
+        p, _mm512_add_epi8(_mm512_shuffle_epi8(r1, s0011), _mm512_add_epi8(Y, c0101)));
+    __m512i zc = _mm512_add_epi8(Z, c0101);
+    __m512i ha = avx512_lookup(p, _mm512_add_epi8(_mm512_shuffle_epi8(r2, s0011), zc));
+    __m512i hb = avx512_lookup(p, _mm512_add_epi8(_mm512_shuffle_epi8(r2, s2233), zc));
+    /* ha = [AA, AA+1, AB, AB+1], hb = [BA, BA+1, BB, BB+1], one byte each */
+    __m512 gx = _mm512_sub_ps(fx, one), gy = _mm512_sub_ps(fy, one), gz = _mm512_sub_ps(fz, one);
+    __m512 n0 = avx512_lerp(
+        v, avx512_lerp(u, avx512_grad(ha, fx, fy, fz), avx512_grad(hb, gx, fy, fz)),
+        avx512_lerp(u, avx512_grad(_mm512_srli_epi32(ha, 16), fx, gy, fz),
+                    avx512_grad(_mm512_srli_epi32(hb, 16), gx, gy, fz)));
+    __m512 n1 = avx512_lerp(
+        v,
+        avx512_lerp(u, avx512_grad(_mm512_srli_epi32(ha, 8), fx, fy, gz),
+                    avx512_grad(_mm512_srli_epi32(hb, 8), gx, fy, gz)),
+        avx512_lerp(u, avx512_grad(_mm512_srli_epi32(ha, 24), fx, gy, gz),
+                    avx512_grad(_mm512_srli_epi32(hb, 24), gx, gy, gz)));
+    __m512 n = avx512_lerp(w, n0, n1);
+    return _mm512_min_ps(_mm512_max_ps(n, _mm512_set1_ps(-1.0f)), one);
+}
+
+AVX512_INLINE int avx512_needs_wrap(__m512 x, __m512 y, __m512 z)
+{
+    const __m512 lim = _mm512_set1_ps(16777216.0f);
+    __mmask16 ok = _mm512_cmp_ps_mask(_mm512_abs_ps(x), lim, _CMP_LT_OQ) &
+                   _mm512_cmp_ps_mask(_mm512_abs_ps(y), lim, _CMP_LT_OQ) &
+                   _mm512_cmp_ps_mask(_mm512_abs_ps(z), lim, _CMP_LT_OQ);
+    return ok != 0xffff;
+}
+
+__attribute__((target(AVX512_TARGET), noinline)) static void avx512_wrap(__m512 *x, __m512 *y,
+                                                                         __m512 *z)
+{
+    float a[3][16];
+    _mm512_storeu_ps(a[0], *x);
+    _mm512_storeu_ps(a[1], *y);
+    _mm512_storeu_ps(a[2], *z);
+    for (int k = 0; k < 3; k++)
+        for (int i = 0; i < 16; i++)
+            a[k][i] = wrap_coord(a[k][i]);
+    *x = _mm512_loadu_ps(a[0]);
+    *y = _mm512_loadu_ps(a[1]);
+    *z = _mm512_loadu_ps(a[2]);
+}
+
+_Static_assert(NOISE_CHUNK == 16, "the AVX-512 chunk kernel is one 16-lane vector");
+
+__attribute__((target(AVX512_TARGET))) static void improved_chunk_avx512(CHUNK_ARGS)
+{
+    perm512 p = avx512_perm(t);
+    _mm512_storeu_ps(out, avx512_improved(&p, _mm512_loadu_ps(x), _mm512_loadu_ps(y),
+                                          _mm512_loadu_ps(z)));
+}
+
+__attribute__((target(AVX512_TARGET))) static float improved_fractal1_avx512(
+    const noise_tables *t, int absval, float x, float y, float z, int n, float frac,
+    float lacunarity, float gain)
+{
+    float lv[16];
+    const int count = n + (frac > 0.0f);
+    /* Lane i: lacunarity multiplied in i times, one multiply per step as in
+     * fractal_k (1 * l = l exactly); built in registers, since 16 scalar
+     * stores read back as one vector would stall store forwarding. */
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    const __m512 l = _mm512_set1_ps(lacunarity);
+    __m512 f = _mm512_maskz_mov_ps(_mm512_cmplt_epi32_mask(lane, _mm512_set1_epi32(count)),
+                                   _mm512_set1_ps(1.0f));
+    for (int k = 1; k < count; k++)
+        f = _mm512_mask_mul_ps(f, _mm512_cmpge_epi32_mask(lane, _mm512_set1_epi32(k)), f, l);
+    __m512 px = _mm512_mul_ps(_mm512_set1_ps(x), f);
+    __m512 py = _mm512_mul_ps(_mm512_set1_ps(y), f);
+    __m512 pz = _mm512_mul_ps(_mm512_set1_ps(z), f);
+    if (avx512_needs_wrap(px, py, pz))
+        avx512_wrap(&px, &py, &pz);
+    perm512 p = avx512_perm(t);
+    _mm512_storeu_ps(lv, avx512_improved(&p, px, py, pz));
+    float sum = 0.0f, amp = 1.0f;
+    for (int i = 0; i < n; i++) {
+        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
+        amp *= gain;
+    }
+    if (frac > 0.0f)
+        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
+    if (!(fabsf(sum) <= FLT_MAX))
+        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
+    return sum;
+}
+
+__attribute__((target(AVX512_TARGET))) static void improved_fractal_batch_avx512(
+    const noise_tables *t, int absval, size_t n, const float *x, const float *y, const float *z,
+    int no, float frac, float lacunarity, float gain, float *out)
+{
+    perm512 p = avx512_perm(t);
+    for (size_t i0 = 0; i0 < n; i0 += 16) {
+        size_t m = n - i0 < 16 ? n - i0 : 16;
+        __mmask16 k = (__mmask16)((1u << m) - 1u);
+        __m512 x0 = _mm512_maskz_loadu_ps(k, x + i0);
+        __m512 y0 = _mm512_maskz_loadu_ps(k, y + i0);
+        __m512 z0 = _mm512_maskz_loadu_ps(k, z + i0);
+        __m512 sum = _mm512_setzero_ps();
+        float amp = 1.0f, freq = 1.0f;
+        for (int o = 0; o <= no; o++) {
+            if (o == no && !(frac > 0.0f))
+                break;
+            __m512 fv = _mm512_set1_ps(freq);
+            __m512 px = _mm512_mul_ps(x0, fv), py = _mm512_mul_ps(y0, fv),
+                   pz = _mm512_mul_ps(z0, fv);
+            if (avx512_needs_wrap(px, py, pz))
+                avx512_wrap(&px, &py, &pz);
+            __m512 v = avx512_improved(&p, px, py, pz);
+            if (absval)
+                v = _mm512_abs_ps(v);
+            if (o < no) {
+                sum = _mm512_add_ps(sum, _mm512_mul_ps(_mm512_set1_ps(amp), v));
+                amp *= gain;
+                freq *= lacunarity;
+            } else {
+                sum = _mm512_add_ps(sum, _mm512_mul_ps(_mm512_set1_ps(frac * amp), v));
+            }
+        }
+        float s[16];
+        _mm512_storeu_ps(s, sum);
+        for (size_t l = 0; l < m; l++) {
+            if (!(fabsf(s[l]) <= FLT_MAX))
+                s[l] = isnan(s[l]) ? 0.0f : copysignf(FLT_MAX, s[l]);
+            out[i0 + l] = s[l];
+        }
+    }
+}
+#endif
+
 #if NOISE_HAVE_AVX2
 #define CALL_CHUNK(NAME)                                                                    \
-    (t->simd == NOISE_SIMD_AVX2 ? NAME##_avx2(t, x, y, z, out) : NAME##_base(t, x, y, z, out))
+    (t->simd >= NOISE_SIMD_AVX2 ? NAME##_avx2(t, x, y, z, out) : NAME##_base(t, x, y, z, out))
 #else
 #define CALL_CHUNK(NAME) NAME##_base(t, x, y, z, out)
 #endif
@@ -579,7 +1056,6 @@ DEFINE_CHUNK(lattice_chunk, lattice_core)
         for (int i = 0; i < 8; i++)                                                         \
             out[i] = CORE(t, x[i], y[i], z[i]);                                             \
     }
-DEFINE_OCT8(improved_oct8_avx2, improved_core_lanes)
 DEFINE_OCT8(lattice_oct8_avx2, lattice_core)
 #endif
 
@@ -587,8 +1063,7 @@ static int octave_lanes(const noise_tables *t, wisp_noise_basis b, int count, fl
                         float z, float lacunarity, float *v)
 {
 #if NOISE_HAVE_AVX2
-    if (t->simd != NOISE_SIMD_AVX2 || count > 8 ||
-        (b != WISP_NOISE_IMPROVED && b != WISP_NOISE_LATTICE))
+    if (t->simd < NOISE_SIMD_AVX2 || count > 8 || b != WISP_NOISE_LATTICE)
         return 0;
     float lx[8], ly[8], lz[8], freq = 1.0f;
     for (int i = 0; i < 8; i++) {
@@ -602,10 +1077,7 @@ static int octave_lanes(const noise_tables *t, wisp_noise_basis b, int count, fl
             lx[i] = ly[i] = lz[i] = 0.0f;
         }
     }
-    if (b == WISP_NOISE_IMPROVED)
-        improved_oct8_avx2(t, lx, ly, lz, v);
-    else
-        lattice_oct8_avx2(t, lx, ly, lz, v);
+    lattice_oct8_avx2(t, lx, ly, lz, v);
     return 1;
 #else
     (void)t, (void)b, (void)count, (void)x, (void)y, (void)z, (void)lacunarity, (void)v;
@@ -635,7 +1107,15 @@ static void chunk_basis(const noise_tables *t, wisp_noise_basis b, const float *
                         const float *restrict y, const float *restrict z, float *restrict out)
 {
     switch (b) {
-    case WISP_NOISE_IMPROVED: CALL_CHUNK(improved_chunk); return;
+    case WISP_NOISE_IMPROVED:
+#if NOISE_HAVE_AVX2
+        if (t->simd == NOISE_SIMD_AVX512) {
+            improved_chunk_avx512(t, x, y, z, out);
+            return;
+        }
+#endif
+        CALL_CHUNK(improved_chunk);
+        return;
     case WISP_NOISE_PERLIN1985: CALL_CHUNK(perlin1985_chunk); return;
     case WISP_NOISE_LATTICE: CALL_CHUNK(lattice_chunk); return;
     case WISP_NOISE_WORLEY_F1:
@@ -674,6 +1154,16 @@ static void fractal_batch(const noise_tables *t, wisp_noise_basis b, int absval,
 {
     const int no = (int)octaves;
     const float frac = octaves - (float)no;
+#if NOISE_HAVE_AVX2
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX512) {
+        improved_fractal_batch_avx512(t, absval, n, x, y, z, no, frac, lacunarity, gain, out);
+        return;
+    }
+    if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2) {
+        improved_fractal_batch_avx2(t, absval, n, x, y, z, no, frac, lacunarity, gain, out);
+        return;
+    }
+#endif
     float lx[NOISE_CHUNK], ly[NOISE_CHUNK], lz[NOISE_CHUNK], lv[NOISE_CHUNK], sum[NOISE_CHUNK];
     for (size_t i0 = 0; i0 < n; i0 += NOISE_CHUNK) {
         size_t m = n - i0 < NOISE_CHUNK ? n - i0 : NOISE_CHUNK;

@@ -15,13 +15,17 @@
 typedef struct noise_tables {
     uint32_t seed;
     uint8_t perm[512];                       /* permutation, duplicated */
+    /* (hnoise, additive) Zero padding right after perm, so the AVX2 kernel
+     * may read perm[i], perm[i + 1] (and two bytes it ignores) as one 32-bit
+     * word for any i <= 511: one gather fetches both of a pair. */
+    uint8_t perm_tail[4];
     float grad85[256][3];                    /* Perlin 1985 unit gradients */
     float lattice[NOISE_LATTICE_N * NOISE_LATTICE_N * NOISE_LATTICE_N]; /* values in [-1,1] */
     /* (h10, additive) perm widened to 32 bits, so the batch kernels gather
      * words rather than bytes. */
     int32_t perm32[512];
-    /* (h10, additive) Which batch kernels run: NOISE_SIMD_AVX2 when the CPU
-     * has AVX2, else NOISE_SIMD_BASE (portable C: SSE2 on x86-64).  Set by
+    /* (h10, additive) Which batch kernels run: NOISE_SIMD_AVX512 or
+     * NOISE_SIMD_AVX2 when the CPU has them, else NOISE_SIMD_BASE (portable C: SSE2 on x86-64).  Set by
      * noise_tables_init; WISP_NOISE_SIMD=0 in the environment forces BASE.
      * Every level gives the same bits; tests lower it to check that. */
     int simd;
@@ -29,6 +33,10 @@ typedef struct noise_tables {
 
 #define NOISE_SIMD_BASE 0
 #define NOISE_SIMD_AVX2 1
+/* (hnoise, additive) AVX-512 F+BW+VBMI: improved noise looks perm up in
+ * registers instead of gathering; the other bases run their AVX2 kernels.
+ * WISP_NOISE_SIMD=1 caps the level at AVX2. */
+#define NOISE_SIMD_AVX512 2
 
 /* Builds every table deterministically from seed. */
 void noise_tables_init(noise_tables *t, uint32_t seed);

@@ -97,7 +97,36 @@ static size_t count_mismatch(const char *what, size_t n, const float *x, const f
 
 static const char *basis_names[5] = {"improved", "perlin1985", "lattice", "worley_f1",
                                      "worley_f2f1"};
-static const char *path_names[2] = {"base", "avx2"};
+static const char *path_names[3] = {"base", "avx2", "avx512"};
+
+/* The single-point forms on kernel level `level` against the portable C
+ * (NOISE_SIMD_BASE), bit for bit: the intrinsics kernels must not change
+ * a value (check_noise then ties each level's batch to its single point). */
+static void check_levels(noise_tables *t, int level, size_t n, const float *x, const float *y,
+                         const float *z, float *a, float *b)
+{
+    const float oct = 5.5f, lac = 2.0f, gain = 0.5f;
+    for (int bi = 0; bi < 5; bi++) {
+        wisp_noise_basis B = (wisp_noise_basis)bi;
+        for (int form = 0; form < 3; form++) {
+            for (int pass = 0; pass < 2; pass++) {
+                float *o = pass ? b : a;
+                t->simd = pass ? NOISE_SIMD_BASE : level;
+                for (size_t i = 0; i < n; i++) {
+                    vec3 p = v3(x[i], y[i], z[i]);
+                    o[i] = form == 0   ? noise_basis_eval(t, B, p)
+                           : form == 1 ? noise_fbm(t, B, p, oct, lac, gain)
+                                       : noise_turbulence(t, B, p, oct, lac, gain);
+                }
+            }
+            char what[128];
+            snprintf(what, sizeof what, "%s form %d: %s vs base", basis_names[bi], form,
+                     path_names[level]);
+            size_t bad = count_mismatch(what, n, x, y, z, a, b);
+            CHECK(bad == 0);
+        }
+    }
+}
 
 /* Every basis x {none, fBm, turbulence} x {noise.h's sums, the models'
  * rotated sums}, batch against single point, on the given kernel level. */
@@ -405,7 +434,15 @@ int main(int argc, char **argv)
     noise_tables_init(&t, 1234567u);
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
-    CHECK(t.simd == (__builtin_cpu_supports("avx2") ? NOISE_SIMD_AVX2 : NOISE_SIMD_BASE));
+    {
+        int want = NOISE_SIMD_BASE;
+        if (__builtin_cpu_supports("avx2"))
+            want = NOISE_SIMD_AVX2;
+        if (want == NOISE_SIMD_AVX2 && __builtin_cpu_supports("avx512f") &&
+            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi"))
+            want = NOISE_SIMD_AVX512;
+        CHECK(t.simd == want);
+    }
 #endif
     const int best = t.simd;
     printf("dispatched batch kernels: %s\n", path_names[best]);
@@ -413,6 +450,9 @@ int main(int argc, char **argv)
     noise_tables t0;
     noise_tables_init(&t0, 1234567u);
     CHECK(t0.simd == NOISE_SIMD_BASE); /* the environment forces the fallback */
+    setenv("WISP_NOISE_SIMD", "1", 1);
+    noise_tables_init(&t0, 1234567u);
+    CHECK(t0.simd == (best < NOISE_SIMD_AVX2 ? best : NOISE_SIMD_AVX2)); /* caps at AVX2 */
     unsetenv("WISP_NOISE_SIMD");
 
     /* Improved noise's gradients, computed from the hash bits, are the 16
@@ -432,9 +472,11 @@ int main(int argc, char **argv)
 
     /* Noise over a wide span (many periods, the wrap) and a narrow one. */
     make_points(n, 300.0f, x, y, z);
-    check_noise(&t, best, n, x, y, z, a, b);
-    if (best != NOISE_SIMD_BASE)
-        check_noise(&t, NOISE_SIMD_BASE, n, x, y, z, a, b);
+    for (int level = best; level >= NOISE_SIMD_BASE; level--)
+        check_noise(&t, level, n, x, y, z, a, b);
+    for (int level = best; level > NOISE_SIMD_BASE; level--)
+        check_levels(&t, level, n, x, y, z, a, b);
+    t.simd = best;
 
     /* Models: points around the bounds [-1, 1]^3. */
     wisp_context *ctx = NULL;
