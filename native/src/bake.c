@@ -3,11 +3,13 @@
  * h = (max - min) / n per axis).
  *
  * Determinism: every voxel is computed on its own from its indices, so the
- * grid is the same bits for any thread count.  Threads: OpenMP over the
- * x-rows of a chunk of z-slices; between chunks the calling thread (and only
- * it) reports progress and may cancel (STYLE.md 12). */
+ * grid is the same bits for any thread count.  Threads: one OpenMP region
+ * in which each thread takes x-rows from a shared counter; the calling
+ * thread (and only it) reports progress between its rows and may cancel
+ * (STYLE.md 12). */
 #include <math.h>
 #include <omp.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -28,6 +30,9 @@ static void bake_row(const wisp_volume *v, size_t nx, const float *xs, float y, 
     }
     wisp_volume_density_batch(v, nx, xs, ys, zs, t, out);
 }
+
+/* Floats per cache line (64 bytes on every target wisp runs on). */
+#define BAKE_LINE_FLOATS 16
 
 static wisp_status bake_checks(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t)
 {
@@ -67,12 +72,15 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
     const double h[3] = {(hi[0] - lo[0]) / (double)nx, (hi[1] - lo[1]) / (double)ny,
                          (hi[2] - lo[2]) / (double)nz};
     const int threads = wisp_thread_count(v->ctx);
-    /* Per-thread row buffers: x coordinates (shared, read-only), y, z. */
+    /* Per-thread row buffers (y, z; the x coordinates are shared and
+     * read-only), each padded to whole cache lines and line-aligned, so
+     * that no two threads write into one line. */
+    size_t stride = (2 * nx + BAKE_LINE_FLOATS - 1) / BAKE_LINE_FLOATS * BAKE_LINE_FLOATS;
     size_t scratch_bytes;
-    if (__builtin_mul_overflow(nx, (size_t)threads * 2 * sizeof(float), &scratch_bytes))
+    if (stride < nx || __builtin_mul_overflow(stride, (size_t)threads * sizeof(float), &scratch_bytes))
         return wisp_fail(v->ctx, WISP_STATUS_OUT_OF_MEMORY, "bake: rows of %zu voxels too long", nx);
     float *xs = malloc(nx * sizeof(float));
-    float *scratch = malloc(scratch_bytes);
+    float *scratch = aligned_alloc(BAKE_LINE_FLOATS * sizeof(float), scratch_bytes);
     if (!xs || !scratch) {
         free(xs);
         free(scratch);
@@ -81,30 +89,52 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
     for (size_t i = 0; i < nx; i++)
         xs[i] = (float)(lo[0] + ((double)i + 0.5) * h[0]);
 
-    /* Chunks of about 2^16 voxels: a cancel is seen within one chunk (tens
-     * of milliseconds even for an 8-octave cloud), and each chunk still has
-     * rows for every thread.  The chunking never changes a value. */
-    size_t rows_total = ny * nz;
-    size_t chunk_rows = ((size_t)1 << 16) / nx;
-    if (chunk_rows < (size_t)threads * 2)
-        chunk_rows = (size_t)threads * 2;
+    /* One parallel region for the whole grid: each thread takes the next
+     * few rows from a shared counter until none are left, so no thread
+     * waits for another except once at the end.  (A region per chunk of
+     * rows, as before, put a barrier after every chunk: on a loaded machine
+     * every chunk then waited for whichever thread the scheduler had
+     * paused, and 2 threads ran slower than 1.)  The calling thread (thread
+     * 0 of the team) reports progress about every 2^16 voxels, between its
+     * rows, and a cancel stops every thread before its next rows (a few
+     * rows' time: well under a millisecond).  The order of the rows never
+     * changes a value. */
+    const size_t rows_total = ny * nz;
+    const size_t report_rows = ((size_t)1 << 16) / nx > 0 ? ((size_t)1 << 16) / nx : 1;
+    const size_t grab = nx >= 256 ? 1 : 256 / nx; /* rows per take: short rows in bunches */
     const float tf = (float)t;
+    atomic_size_t next_row = 0, rows_done = 0;
+    atomic_int stop = 0;
     int cancelled = 0;
     if (progress && !progress(user, 0.0))
         cancelled = 1;
-    for (size_t r0 = 0; r0 < rows_total && !cancelled; r0 += chunk_rows) {
-        size_t r1 = r0 + chunk_rows < rows_total ? r0 + chunk_rows : rows_total;
-        long long count = (long long)(r1 - r0);
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1)
-        for (long long r = 0; r < count; r++) {
-            size_t row = r0 + (size_t)r;
-            size_t j = row % ny, k = row / ny;
-            float *buf = scratch + (size_t)omp_get_thread_num() * 2 * nx;
-            float y = (float)(lo[1] + ((double)j + 0.5) * h[1]);
-            float z = (float)(lo[2] + ((double)k + 0.5) * h[2]);
-            bake_row(v, nx, xs, y, z, tf, buf, buf + nx, out + row * nx);
+    if (!cancelled) {
+#pragma omp parallel num_threads(threads)
+        {
+            const int me = omp_get_thread_num();
+            float *buf = scratch + (size_t)me * stride;
+            size_t reported = 0;
+            while (!atomic_load_explicit(&stop, memory_order_relaxed)) {
+                size_t r0 = atomic_fetch_add_explicit(&next_row, grab, memory_order_relaxed);
+                if (r0 >= rows_total)
+                    break;
+                size_t r1 = r0 + grab < rows_total ? r0 + grab : rows_total;
+                for (size_t row = r0; row < r1; row++) {
+                    size_t j = row % ny, k = row / ny;
+                    float y = (float)(lo[1] + ((double)j + 0.5) * h[1]);
+                    float z = (float)(lo[2] + ((double)k + 0.5) * h[2]);
+                    bake_row(v, nx, xs, y, z, tf, buf, buf + nx, out + row * nx);
+                }
+                size_t done = atomic_fetch_add(&rows_done, r1 - r0) + (r1 - r0);
+                if (me == 0 && progress && done - reported >= report_rows && done < rows_total) {
+                    reported = done;
+                    if (!progress(user, (double)done / (double)rows_total))
+                        atomic_store(&stop, 1);
+                }
+            }
         }
-        if (progress && !progress(user, (double)r1 / (double)rows_total))
+        cancelled = atomic_load(&stop);
+        if (!cancelled && progress && !progress(user, 1.0))
             cancelled = 1;
     }
     free(xs);
