@@ -16,7 +16,9 @@ set(WISP_HAVE_OPENVDB 0)
 # when that is present); else the headers and libraries found by hand.  The
 # headers include Boost (Debian's libopenvdb-dev does not depend on
 # libboost-dev), so Boost's headers are checked too: without them wisp builds
-# with the vdb_fallback.c stubs and wisp_has_openvdb() is false.
+# without the module and wisp_has_openvdb() is false.  io_vdb.cpp is not in
+# the library: it is the module libwisp_vdb.so, opened on first use
+# (vdb_module.h: loading OpenVDB cost every process 83 ms).
 if(WISP_WITH_OPENVDB)
   find_package(OpenVDB QUIET CONFIG)
   if(NOT OpenVDB_FOUND)
@@ -52,47 +54,50 @@ if(WISP_WITH_OPENVDB)
     endif()
   endif()
   if(OpenVDB_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/io_vdb.cpp)
-    set(WISP_CXX_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/io_vdb.cpp)
     set(WISP_HAVE_OPENVDB 1)
   endif()
 endif()
 message(STATUS "wisp: OpenVDB support: ${WISP_HAVE_OPENVDB}")
 
 # One object library, two archives of it: shared (the ABI) and static.
-add_library(wisp_objects OBJECT ${WISP_C_SOURCES} ${WISP_CXX_SOURCES})
+add_library(wisp_objects OBJECT ${WISP_C_SOURCES})
 set_target_properties(wisp_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_definitions(wisp_objects PRIVATE WISP_BUILDING_LIBRARY WISP_HAVE_OPENVDB=${WISP_HAVE_OPENVDB})
+target_compile_definitions(wisp_objects PRIVATE WISP_BUILDING_LIBRARY)
 target_compile_options(wisp_objects PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wshadow -Wstrict-prototypes>)
 target_include_directories(wisp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wisp_objects PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY})
+
+# The OpenVDB module (vdb_module.h), beside libwisp.so in the build tree and
+# when installed, where vdb_loader.c looks for it first.
 if(WISP_HAVE_OPENVDB)
-  if(TARGET OpenVDB::openvdb)
-    target_link_libraries(wisp_objects PRIVATE OpenVDB::openvdb)
-  else()
-    target_link_libraries(wisp_objects PRIVATE wisp_openvdb)
-  endif()
+  add_library(wisp_vdb MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/io_vdb.cpp)
+  set_target_properties(wisp_vdb PROPERTIES PREFIX "lib" OUTPUT_NAME wisp_vdb
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_include_directories(wisp_vdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_BINARY_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(wisp_vdb PRIVATE WISP_BUILDING_LIBRARY)
+  target_link_libraries(wisp_vdb PRIVATE OpenVDB::openvdb)
+  # nothing of libwisp may be linked in: it all comes through the host table
+  target_link_options(wisp_vdb PRIVATE -Wl,--no-undefined)
+  target_compile_definitions(wisp_objects PRIVATE
+    WISP_VDB_MODULE_BUILD_PATH="$<TARGET_FILE:wisp_vdb>")
+  add_dependencies(wisp_objects wisp_vdb)
+  install(TARGETS wisp_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 
 add_library(wisp SHARED $<TARGET_OBJECTS:wisp_objects>)
 add_library(wisp::wisp ALIAS wisp)
-set_target_properties(wisp PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  LINKER_LANGUAGE CXX)
+set_target_properties(wisp PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(wisp PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(wisp PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY})
-if(WISP_HAVE_OPENVDB)
-  if(TARGET OpenVDB::openvdb)
-    target_link_libraries(wisp PRIVATE OpenVDB::openvdb)
-  else()
-    target_link_libraries(wisp PRIVATE wisp_openvdb)
-  endif()
-endif()
+target_link_libraries(wisp PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY} ${CMAKE_DL_LIBS})
 target_link_options(wisp PRIVATE -Wl,--no-undefined)
 
 add_library(wisp_static STATIC $<TARGET_OBJECTS:wisp_objects>)
@@ -102,14 +107,7 @@ target_include_directories(wisp_static PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(wisp_static INTERFACE WISP_STATIC)
-target_link_libraries(wisp_static PUBLIC PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY})
-if(WISP_HAVE_OPENVDB)
-  if(TARGET OpenVDB::openvdb)
-    target_link_libraries(wisp_static PUBLIC OpenVDB::openvdb)
-  else()
-    target_link_libraries(wisp_static PUBLIC wisp_openvdb)
-  endif()
-endif()
+target_link_libraries(wisp_static PUBLIC PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY} ${CMAKE_DL_LIBS})
 
 if(WISP_BUILD_CLI)
   file(GLOB WISP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)

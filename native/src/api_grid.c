@@ -28,7 +28,7 @@ wisp_status grid_check_size(wisp_context *ctx, size_t nx, size_t ny, size_t nz, 
 wisp_status grid_alloc(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
                        wisp_grid **out)
 {
-    size_t bytes;
+    size_t bytes = 0; /* set by grid_check_size; 0 keeps -Wmaybe-uninitialized quiet */
     *out = NULL;
     wisp_status s = grid_check_size(ctx, nx, ny, nz, what, &bytes);
     if (s != WISP_STATUS_OK)

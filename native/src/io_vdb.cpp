@@ -1,9 +1,11 @@
-/* io_vdb.cpp: .vdb read/write over OpenVDB, the only C++ in wisp.
+/* io_vdb.cpp: .vdb read/write over OpenVDB, the only C++ in wisp: the
+ * module libwisp_vdb.so that vdb_loader.c opens on first use (vdb_module.h
+ * says why it is a module).  It calls nothing of libwisp directly: errors,
+ * grids and files go through the host table it is handed.
  *
- * Built only when CMake finds OpenVDB (WISP_HAVE_OPENVDB=1); otherwise
- * vdb_fallback.c provides the same three functions returning
- * WISP_STATUS_UNSUPPORTED.  No exception ever leaves this file: each entry
- * point catches everything and turns it into a status plus a message.
+ * Built only when CMake finds OpenVDB; otherwise the loader reports that
+ * .vdb files are unavailable.  No exception ever leaves this file: each
+ * entry point catches everything and turns it into a status plus a message.
  *
  * Voxel placement.  wisp's grid voxel (i,j,k) covers
  * [min + i h, min + (i+1) h) per axis with its sample at the centre
@@ -33,11 +35,7 @@
 #include <openvdb/tools/Dense.h>
 #pragma GCC visibility pop
 
-extern "C" {
-#include "atomic_file.h"
-#include "context.h"
-}
-#include "grid.h"
+#include "vdb_module.h"
 
 namespace {
 
@@ -48,8 +46,6 @@ typedef openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> DenseXYZ; /* x f
  * way to need no init call in the API. */
 void vdb_init() { openvdb::initialize(); }
 
-/* The grid's context, where the writer's messages go (grid.h). */
-wisp_context *grid_context(const wisp_grid *g) { return g->ctx; }
 
 int dim_fits(size_t n) { return n > 0 && n <= (size_t)INT32_MAX; }
 
@@ -246,33 +242,27 @@ std::string vdb_preflight(const char *path)
     return err;
 }
 
-} // namespace
 
-extern "C" bool wisp_has_openvdb(void) { return true; }
 
-extern "C" wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path)
+wisp_status vdb_write(const vdb_host *host, const wisp_grid *grid, const char *path)
 {
-    if (!grid)
-        return WISP_STATUS_INVALID_ARGUMENT;
-    wisp_context *ctx = grid_context(grid);
+    wisp_context *ctx = grid->ctx;
     if (!path || !*path)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: output path is empty");
-    size_t dims[3];
-    double mn[3], mx[3];
-    wisp_grid_dims(grid, dims);
-    wisp_grid_bounds(grid, mn, mx);
+        return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: output path is empty");
+    const size_t *dims = grid->dims;
+    const double *mn = grid->min, *mx = grid->max;
     for (int a = 0; a < 3; a++) {
         if (!dim_fits(dims[a]))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+            return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                              "%s: grid dimension %zu on axis %d: a .vdb needs 1 to 2^31-1 voxels "
                              "per axis (OpenVDB's coordinates are 32-bit)",
                              path, dims[a], a);
         if (!(mx[a] > mn[a]) || !std::isfinite(mn[a]) || !std::isfinite(mx[a]))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+            return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                              "%s: grid bounds are empty or not finite on axis %d", path, a);
     }
     atomic_file f;
-    wisp_status s = atomic_file_open(ctx, &f, path);
+    wisp_status s = host->file_open(ctx, &f, path);
     if (s != WISP_STATUS_OK)
         return s;
     try {
@@ -284,7 +274,7 @@ extern "C" wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *pa
         openvdb::CoordBBox box(openvdb::Coord(0, 0, 0),
                                openvdb::Coord((int)dims[0] - 1, (int)dims[1] - 1, (int)dims[2] - 1));
         /* Dense wants a mutable pointer but copyFromDense only reads it. */
-        DenseXYZ dense(box, const_cast<float *>(wisp_grid_data_const(grid)));
+        DenseXYZ dense(box, const_cast<float *>(grid->data));
         /* Tolerance 0: every non-zero voxel is active and keeps its exact
          * value, so a read-back is bit-identical; zeros are background. */
         openvdb::tools::copyFromDense(dense, *g, 0.0f);
@@ -299,32 +289,32 @@ extern "C" wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *pa
         errno = 0;
         if (fwrite(bytes.data(), 1, bytes.size(), f.fp) != bytes.size()) {
             int e = errno ? errno : EIO;
-            atomic_file_abort(&f);
-            return wisp_fail(ctx, WISP_STATUS_IO, "%s: write failed: %s", path, strerror(e));
+            host->file_abort(&f);
+            return host->fail(ctx, WISP_STATUS_IO, "%s: write failed: %s", path, strerror(e));
         }
     } catch (const std::exception &e) {
-        atomic_file_abort(&f);
-        return wisp_fail(ctx, WISP_STATUS_IO, "%s: OpenVDB write failed: %s", path, e.what());
+        host->file_abort(&f);
+        return host->fail(ctx, WISP_STATUS_IO, "%s: OpenVDB write failed: %s", path, e.what());
     } catch (...) {
-        atomic_file_abort(&f);
-        return wisp_fail(ctx, WISP_STATUS_INTERNAL, "%s: OpenVDB write failed (unknown exception)", path);
+        host->file_abort(&f);
+        return host->fail(ctx, WISP_STATUS_INTERNAL, "%s: OpenVDB write failed (unknown exception)", path);
     }
-    return atomic_file_commit(ctx, &f);
+    return host->file_commit(ctx, &f);
 }
 
-extern "C" wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, wisp_grid **out)
+wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path, wisp_grid **out)
 {
     if (!out)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: out is NULL");
+        return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: out is NULL");
     *out = NULL;
     if (!path || !*path)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: input path is empty");
+        return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: input path is empty");
     wisp_grid *grid = NULL;
     try {
         vdb_init();
         std::string bad = vdb_preflight(path);
         if (!bad.empty())
-            return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, bad.c_str());
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, bad.c_str());
         openvdb::io::File file(path);
         /* Delayed loading off: every byte is read now, under this try,
          * not later from a memory-mapped file that may have changed. */
@@ -344,24 +334,24 @@ extern "C" wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, w
         }
         file.close();
         if (!chosen)
-            return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: no float grid in this .vdb file", path);
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: no float grid in this .vdb file", path);
         const openvdb::math::Transform &xf = chosen->transform();
         openvdb::math::MapBase::ConstPtr map = xf.baseMap();
         openvdb::Mat4d m = map->getAffineMap()->getMat4();
         if (!map->isLinear() || m(0, 1) != 0 || m(0, 2) != 0 || m(1, 0) != 0 || m(1, 2) != 0 ||
             m(2, 0) != 0 || m(2, 1) != 0)
-            return wisp_fail(ctx, WISP_STATUS_UNSUPPORTED,
+            return host->fail(ctx, WISP_STATUS_UNSUPPORTED,
                              "%s: grid '%s' has a rotated or non-linear transform; wisp grids are axis-aligned",
                              path, chosen->getName().c_str());
         openvdb::CoordBBox box = chosen->evalActiveVoxelBoundingBox();
         if (box.empty())
-            return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: grid '%s' has no active voxels", path,
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: grid '%s' has no active voxels", path,
                              chosen->getName().c_str());
         openvdb::Coord d = box.dim();
-        wisp_status s = grid_alloc(ctx, (size_t)d.x(), (size_t)d.y(), (size_t)d.z(), path, &grid);
+        wisp_status s = host->grid_alloc(ctx, (size_t)d.x(), (size_t)d.y(), (size_t)d.z(), path, &grid);
         if (s != WISP_STATUS_OK)
             return s;
-        DenseXYZ dense(box, wisp_grid_data(grid));
+        DenseXYZ dense(box, grid->data);
         openvdb::tools::copyToDense(*chosen, dense);
         openvdb::Vec3d h = xf.voxelSize();
         openvdb::Vec3d c0 = xf.indexToWorld(box.min());
@@ -370,18 +360,31 @@ extern "C" wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, w
             mn[a] = c0[a] - 0.5 * h[a];
             mx[a] = mn[a] + h[a] * (double)d[a];
         }
-        wisp_grid_set_bounds(grid, mn, mx);
+        for (int a = 0; a < 3; a++) {
+            grid->min[a] = mn[a];
+            grid->max[a] = mx[a];
+        }
     } catch (const std::exception &e) {
-        wisp_grid_destroy(grid);
+        if (grid) host->grid_destroy(grid);
         /* OpenVDB's messages can be very long; one line of it is enough. */
         std::string why(e.what());
         if (why.size() > 200)
             why = why.substr(0, 200) + "...";
-        return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: OpenVDB read failed: %s", path, why.c_str());
+        return host->fail(ctx, WISP_STATUS_PARSE, "%s: OpenVDB read failed: %s", path, why.c_str());
     } catch (...) {
-        wisp_grid_destroy(grid);
-        return wisp_fail(ctx, WISP_STATUS_INTERNAL, "%s: OpenVDB read failed (unknown exception)", path);
+        if (grid) host->grid_destroy(grid);
+        return host->fail(ctx, WISP_STATUS_INTERNAL, "%s: OpenVDB read failed (unknown exception)", path);
     }
     *out = grid;
     return WISP_STATUS_OK;
+}
+
+const vdb_module the_module = {VDB_MODULE_ABI, vdb_write, vdb_read};
+
+} // namespace
+
+/* The module's one exported symbol (vdb_module.h). */
+extern "C" __attribute__((visibility("default"))) const vdb_module *wisp_vdb_module(void)
+{
+    return &the_module;
 }

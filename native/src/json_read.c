@@ -322,7 +322,7 @@ wisp_status jr_double(const json_reader *r, const cJSON *obj, const char *parent
         return WISP_STATUS_OK;
     char p[JR_PATH_MAX];
     jr_path_key(p, parent, key);
-    double v;
+    double v = 0.0; /* set on success; GCC cannot see that */
     wisp_status s = jr_number(r, it, p, &v);
     if (!s)
         s = jr_check_range(r, p, v, rg);
@@ -344,7 +344,7 @@ wisp_status jr_float(const json_reader *r, const cJSON *obj, const char *parent,
 wisp_status jr_int_value(const json_reader *r, const cJSON *it, const char *path, double lo, double hi,
                              double *out)
 {
-    double v;
+    double v = 0.0; /* set on success; GCC cannot see that */
     wisp_status s = jr_number(r, it, path, &v);
     if (s)
         return s;
@@ -366,7 +366,7 @@ wisp_status jr_int(const json_reader *r, const cJSON *obj, const char *parent, c
         return WISP_STATUS_OK;
     char p[JR_PATH_MAX];
     jr_path_key(p, parent, key);
-    double v;
+    double v = 0.0; /* set on success; GCC cannot see that */
     wisp_status s = jr_int_value(r, it, p, lo, hi, &v);
     if (!s)
         *dst = (int)v;
