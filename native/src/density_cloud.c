@@ -29,9 +29,12 @@
  * grown by that much, round primitives as exact Minkowski sums with the
  * cube of displacements), both for points (cloud_prepare) and for the boxes
  * of max_density, which empty-space skipping asks per coarse cell: on
- * examples/default.json 22.8% of its 32 x 20 x 21 cells are provably empty
- * (none with the union box alone), and a 256^3 bake takes 29% less CPU.
- * The culled points read 0 either way, so no value changes.
+ * examples/default.json 26.2% of its 32 x 20 x 21 cells are provably empty
+ * (none with the union box alone), and a 256^3 bake takes about 9% less
+ * CPU.  The supports are also shrunk to where a primitive can lift the
+ * union field above the band's bottom th_lo (cloud_build_reaches), and a
+ * coarse grid of cell classes answers most points without the per-reach
+ * tests.  The culled points read 0 either way, so no value changes.
  * A cloud with no primitives uses one ellipsoid centred across the bounds,
  * its radii 0.7 of the half sizes across and 0.5 of the half height,
  * sitting low (centre at 40% of the height), so the default cloud on the
@@ -144,12 +147,46 @@ typedef struct cloud_state {
     cloud_reach *reaches; /* per primitive with support: its own reach (tighter) */
     size_t reach_count;
     int tight;           /* 1: cull with reaches too (the default); 0: the union box only */
+    unsigned char *cells; /* CLOUD_CELL_* per cell over the bounds (NULL: none) */
+    int cn[3];
+    vec3 corigin, cinv;  /* bounds.min; cells per metre */
     float base_z, base_band;
     float th_lo, th_hi;  /* smoothstep edges */
 } cloud_state;
 
+/* The x in [0, 1] with smooth01(x) = 3x^2 - 2x^3 = e, rounded down (by
+ * bisection, then less 1e-6): a field below e lies below it. */
+static float cloud_smooth01_inverse(float e)
+{
+    if (!(e > 0.0f))
+        return 0.0f;
+    double lo = 0.0, hi = 1.0;
+    for (int i = 0; i < 40; i++) {
+        double m = 0.5 * (lo + hi);
+        if (m * m * (3.0 - 2.0 * m) < (double)e)
+            lo = m;
+        else
+            hi = m;
+    }
+    return (float)fmax(0.0, lo - 1e-6);
+}
+
 /* One reach per primitive with support (a negative blob only carves), into
- * s->reaches.  Returns 0 on allocation failure. */
+ * s->reaches.  Returns 0 on allocation failure.
+ *
+ * The supports are shrunk to where a primitive's term can matter.  The
+ * union is f = 1 - (1 - B) prod_j (1 - f_j) over the N = (non-blob count) +
+ * (1 if any blob) terms, B the clamped blob sum, and the density is 0 where
+ * f <= th_lo.  If every f_j <= e and B <= e with (1 - e)^N = 1 - th', th'
+ * a little below th_lo, then f <= th' < th_lo; B <= e holds where every
+ * positive blob's term is <= e / (positive blob count).  So a primitive's
+ * support need only be where its term exceeds that share:
+ *   sphere, ellipsoid: r < 1 - SHAPE_SOFT_WIDTH x_e (x_e: smooth01(x_e) = e);
+ *   box: the box shrunk by SHAPE_SOFT_WIDTH h x_e (a rounded box's field is
+ *        at most the sharp box's);
+ *   blob: r^2 < 1 - (b / strength)^(1/3) with b the blob share (none at
+ *        all when b >= strength: its term never exceeds its share).
+ * (shape.c: the fields.)  th_lo = 0 leaves the supports whole. */
 static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
 {
     s->reaches = NULL;
@@ -169,21 +206,53 @@ static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
                                   fmaxf(fmaxf(fabsf(bounds.min.y), fabsf(bounds.max.y)),
                                         fmaxf(fabsf(bounds.min.z), fabsf(bounds.max.z))))));
     float g = grow * (1.0f + CLOUD_REACH_REL) + CLOUD_REACH_ULPS * FLT_EPSILON * (mag + grow);
+    /* The per-term budget e (see above), th' = 0.99 th_lo - 1e-6 for the
+     * rounding of the fields. */
+    size_t others = 0, blobs = 0;
+    for (size_t i = 0; i < s->prim_count; i++) {
+        if (s->prims[i].type != WISP_PRIM_BLOB)
+            others++;
+        else if (s->prims[i].strength > 0.0f)
+            blobs++;
+    }
+    const double terms = (double)others + (blobs > 0 ? 1.0 : 0.0);
+    const double thp = 0.99 * (double)s->th_lo - 1e-6;
+    const double e = thp > 0.0 && terms > 0.0 ? 1.0 - pow(1.0 - thp, 1.0 / terms) : 0.0;
+    const float x_e = cloud_smooth01_inverse((float)e);
+    const float k = 1.0f + CLOUD_REACH_SLACK;
     for (size_t i = 0; i < s->prim_count; i++) {
         const shape_prim *p = &s->prims[i];
         if (p->type == WISP_PRIM_BLOB && p->strength < 0.0f)
             continue;
+        vec3 lo = p->min, hi = p->max; /* the support's box */
+        float rho = 1.0f;              /* round kinds: the share of the radii */
+        if (p->type == WISP_PRIM_BOX) {
+            float d = SHAPE_SOFT_WIDTH * p->radius * x_e * (1.0f - CLOUD_REACH_SLACK);
+            lo = v3_add(lo, v3(d, d, d));
+            hi = v3_sub(hi, v3(d, d, d));
+        } else if (p->type == WISP_PRIM_BLOB) {
+            double b = e / (double)blobs;
+            if (b >= (double)p->strength)
+                continue; /* never above its share */
+            rho = (float)sqrt(1.0 - cbrt(b / (double)p->strength));
+        } else {
+            rho = 1.0f - SHAPE_SOFT_WIDTH * x_e;
+        }
         cloud_reach *c = &s->reaches[s->reach_count++];
-        c->box.min = v3_sub(p->min, v3(g, g, g));
-        c->box.max = v3_add(p->max, v3(g, g, g));
         c->center = p->center;
         c->g = g;
         if (p->type == WISP_PRIM_BOX) {
             c->inv_r = v3(0.0f, 0.0f, 0.0f);
         } else {
-            const float k = 1.0f / (1.0f + CLOUD_REACH_SLACK);
-            c->inv_r = v3(k / p->radii.x, k / p->radii.y, k / p->radii.z);
+            /* radii rho r, grown by the slack: the box around them too */
+            vec3 r = v3_scale(p->radii, rho * k);
+            r = v3_min(r, v3_scale(p->radii, k));
+            lo = v3_sub(p->center, r);
+            hi = v3_add(p->center, r);
+            c->inv_r = v3(1.0f / r.x, 1.0f / r.y, 1.0f / r.z);
         }
+        c->box.min = v3_sub(lo, v3(g, g, g));
+        c->box.max = v3_add(hi, v3(g, g, g));
     }
     return 1;
 }
@@ -202,9 +271,13 @@ static inline int cloud_reach_meets(const cloud_reach *c, vec3 lo, vec3 hi)
         return 0;
     if (c->inv_r.x == 0.0f)
         return 1;
-    const float ex = fmaxf(cloud_gap(c->center.x, lo.x, hi.x) - c->g, 0.0f) * c->inv_r.x;
-    const float ey = fmaxf(cloud_gap(c->center.y, lo.y, hi.y) - c->g, 0.0f) * c->inv_r.y;
-    const float ez = fmaxf(cloud_gap(c->center.z, lo.z, hi.z) - c->g, 0.0f) * c->inv_r.z;
+    /* (ternaries, not fmaxf: without -ffinite-math-only fmaxf is a call) */
+    float ex = cloud_gap(c->center.x, lo.x, hi.x) - c->g;
+    float ey = cloud_gap(c->center.y, lo.y, hi.y) - c->g;
+    float ez = cloud_gap(c->center.z, lo.z, hi.z) - c->g;
+    ex = ex > 0.0f ? ex * c->inv_r.x : 0.0f;
+    ey = ey > 0.0f ? ey * c->inv_r.y : 0.0f;
+    ez = ez > 0.0f ? ez * c->inv_r.z : 0.0f;
     return ex * ex + ey * ey + ez * ez < 1.0f;
 }
 
@@ -216,6 +289,88 @@ static inline int cloud_reaches_meet(const cloud_state *s, vec3 lo, vec3 hi)
         if (cloud_reach_meets(&s->reaches[i], lo, hi))
             return 1;
     return 0;
+}
+
+/* A coarse grid over the bounds classifies cells once per commit so that
+ * most points skip the per-reach tests: CLOUD_CELL_CLEAR cells meet no
+ * reach (every point in them reads 0), CLOUD_CELL_COVERED cells lie inside
+ * one reach (no point in them is culled), CLOUD_CELL_MIXED cells ask the
+ * reaches.  Cells are classified grown by 1% of a cell, since a point is
+ * mapped to a cell by a float product and floor that may be off by a
+ * rounding error at a cell face.  A reach is convex (a Minkowski sum of
+ * convex sets), so it holds a box when it holds the box's 8 corners. */
+#define CLOUD_CELLS 32
+enum { CLOUD_CELL_CLEAR, CLOUD_CELL_COVERED, CLOUD_CELL_MIXED };
+
+static int cloud_reach_holds(const cloud_reach *c, vec3 lo, vec3 hi)
+{
+    if (lo.x < c->box.min.x || lo.y < c->box.min.y || lo.z < c->box.min.z ||
+        hi.x > c->box.max.x || hi.y > c->box.max.y || hi.z > c->box.max.z)
+        return 0;
+    if (c->inv_r.x == 0.0f)
+        return 1;
+    for (int i = 0; i < 8; i++) {
+        vec3 q = v3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
+        if (!cloud_reach_meets(c, q, q))
+            return 0;
+    }
+    return 1;
+}
+
+static void cloud_build_cells(cloud_state *s, aabb b)
+{
+    s->cells = NULL;
+    vec3 size = v3_sub(b.max, b.min);
+    float longest = fmaxf(size.x, fmaxf(size.y, size.z));
+    if (!(size.x > 0.0f && size.y > 0.0f && size.z > 0.0f) || !isfinite(longest))
+        return;
+    const float sz[3] = {size.x, size.y, size.z};
+    for (int a = 0; a < 3; a++) {
+        int n = (int)ceilf(CLOUD_CELLS * sz[a] / longest);
+        s->cn[a] = n < 1 ? 1 : n > CLOUD_CELLS ? CLOUD_CELLS : n;
+    }
+    s->cells = malloc((size_t)s->cn[0] * (size_t)s->cn[1] * (size_t)s->cn[2]);
+    if (!s->cells)
+        return; /* not an error: every point asks the reaches */
+    vec3 cell = v3(size.x / (float)s->cn[0], size.y / (float)s->cn[1], size.z / (float)s->cn[2]);
+    vec3 margin = v3_scale(cell, 0.01f);
+    s->corigin = b.min;
+    s->cinv = v3((float)s->cn[0] / size.x, (float)s->cn[1] / size.y, (float)s->cn[2] / size.z);
+    unsigned char *e = s->cells;
+    for (int k = 0; k < s->cn[2]; k++)
+        for (int j = 0; j < s->cn[1]; j++)
+            for (int i = 0; i < s->cn[0]; i++) {
+                vec3 lo = v3_sub(v3(b.min.x + cell.x * (float)i, b.min.y + cell.y * (float)j,
+                                    b.min.z + cell.z * (float)k),
+                                 margin);
+                vec3 hi = v3_add(v3_add(lo, cell), v3_scale(margin, 2.0f));
+                unsigned char c = CLOUD_CELL_CLEAR;
+                for (size_t r = 0; r < s->reach_count && c != CLOUD_CELL_COVERED; r++) {
+                    if (cloud_reach_holds(&s->reaches[r], lo, hi))
+                        c = CLOUD_CELL_COVERED;
+                    else if (cloud_reach_meets(&s->reaches[r], lo, hi))
+                        c = CLOUD_CELL_MIXED;
+                }
+                *e++ = c;
+            }
+}
+
+/* Whether the point p (inside the bounds) may have density: its cell's
+ * class, the reaches for a mixed cell. */
+static inline int cloud_point_reached(const cloud_state *s, vec3 p)
+{
+    if (!s->cells)
+        return cloud_reaches_meet(s, p, p);
+    int i = (int)((p.x - s->corigin.x) * s->cinv.x);
+    int j = (int)((p.y - s->corigin.y) * s->cinv.y);
+    int k = (int)((p.z - s->corigin.z) * s->cinv.z);
+    i = i < 0 ? 0 : i >= s->cn[0] ? s->cn[0] - 1 : i;
+    j = j < 0 ? 0 : j >= s->cn[1] ? s->cn[1] - 1 : j;
+    k = k < 0 ? 0 : k >= s->cn[2] ? s->cn[2] - 1 : k;
+    unsigned char c = s->cells[((size_t)k * (size_t)s->cn[1] + (size_t)j) * (size_t)s->cn[0] + (size_t)i];
+    if (c == CLOUD_CELL_MIXED)
+        return cloud_reaches_meet(s, p, p);
+    return c == CLOUD_CELL_COVERED;
 }
 
 static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
@@ -261,11 +416,6 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
     r.max = v3_add(r.max, v3(grow, grow, grow));
     s->reach = r;
     s->tight = 1;
-    if (!cloud_build_reaches(s, v->bounds, grow)) {
-        snprintf(err, errlen, "out of memory for the cloud's %zu primitive reaches", s->prim_count);
-        free(s);
-        return WISP_STATUS_OUT_OF_MEMORY;
-    }
     float height = b.max.z - b.min.z;
     s->base_z = b.min.z + density_param(v, CP_BASE) * height;
     s->base_band = 0.05f * height;
@@ -275,6 +425,12 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
     /* Keep f = 0 (outside every primitive) at density 0 whatever the
      * coverage: the band's top stays above its bottom. */
     s->th_hi = fmaxf(s->th_lo + 1e-6f, th + soft);
+    if (!cloud_build_reaches(s, v->bounds, grow)) {
+        snprintf(err, errlen, "out of memory for the cloud's %zu primitive reaches", s->prim_count);
+        free(s);
+        return WISP_STATUS_OUT_OF_MEMORY;
+    }
+    cloud_build_cells(s, v->bounds);
     v->state = s;
     return WISP_STATUS_OK;
 }
@@ -282,8 +438,10 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
 static void cloud_release(wisp_volume *v)
 {
     cloud_state *s = v->state;
-    if (s)
+    if (s) {
         free(s->reaches);
+        free(s->cells);
+    }
     free(v->state);
     v->state = NULL;
 }
@@ -307,7 +465,7 @@ static inline int cloud_prepare(const wisp_volume *v, const cloud_state *s, vec3
         if (base_factor <= 0.0f)
             return 0;
     }
-    if (s->tight && !cloud_reaches_meet(s, p, p))
+    if (s->tight && !cloud_point_reached(s, p))
         return 0;
     const float freq = density_param(v, CP_FREQUENCY);
     vec3 wind = v3(density_param(v, CP_WIND_X), density_param(v, CP_WIND_Y),

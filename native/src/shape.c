@@ -22,8 +22,6 @@
 #include <math.h>
 #include <stdio.h>
 
-/* Depth of the soft rim as a fraction of the primitive's size (see above). */
-#define SHAPE_SOFT_WIDTH 0.3f
 
 static float smooth01(float x)
 {

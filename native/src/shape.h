@@ -12,6 +12,9 @@
 #include "vec.h"
 #include "wisp/wisp.h"
 
+/* Depth of the soft rim as a fraction of the primitive's size (shape.c). */
+#define SHAPE_SOFT_WIDTH 0.3f
+
 typedef struct shape_prim {
     wisp_primitive_type type;
     vec3 center, radii, min, max; /* radii: sphere radius in all three */

@@ -603,7 +603,11 @@ static void test_cloud_reaches(void)
 
     /* Every primitive kind (a negative blob carves, a rounded box), the
      * Worley basis (|D| up to 3.5 A, offset by A/2) and sphere bounds. */
-    for (int basis = 0; basis <= 4; basis += 3) {
+    /* coverage 0.9: th_lo = 0 (whole supports); 0.3: th_lo = 0.3 (shrunk
+     * to where a term can lift the union above it). */
+    for (int run = 0; run < 4; run++) {
+        const int basis = run % 2 ? 3 : 0;
+        const double coverage = run < 2 ? 0.9 : 0.3;
         wisp_volume *c = make("cloud");
         double lo[3] = {-3, -3, -2}, hi[3] = {3, 3, 2};
         CHECK_OK(ctx, wisp_volume_set_bounds(c, lo, hi,
@@ -611,7 +615,7 @@ static void test_cloud_reaches(void)
         set(c, "basis", basis);
         set(c, "displacement", 0.15);
         set(c, "base", 0.0);
-        set(c, "coverage", 0.9);
+        set(c, "coverage", coverage);
         wisp_primitive p[5] = {{0}};
         p[0].type = WISP_PRIM_SPHERE;
         p[0].center[0] = -1.5; p[0].radius = 0.6;
