@@ -124,7 +124,8 @@ void noise_tables_init(noise_tables *t, uint32_t seed)
     if (__builtin_cpu_supports("avx2"))
         t->simd = NOISE_SIMD_AVX2;
     if (t->simd == NOISE_SIMD_AVX2 && __builtin_cpu_supports("avx512f") &&
-        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi"))
+        __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi") &&
+        __builtin_cpu_supports("avx512vl"))
         t->simd = NOISE_SIMD_AVX512;
 #endif
     const char *env = getenv("WISP_NOISE_SIMD");
@@ -466,6 +467,9 @@ __attribute__((target("avx2"))) static float improved_fractal1_avx2(const noise_
 __attribute__((target("avx512f,avx512bw,avx512vbmi"))) static float improved_fractal1_avx512(
     const noise_tables *t, int absval, float x, float y, float z, int n, float frac,
     float lacunarity, float gain);
+__attribute__((target("avx512f,avx512bw,avx512vbmi,avx512vl"))) static float
+improved_fractal1_avx512vl(const noise_tables *t, int absval, float x, float y, float z, int n,
+                           float frac, float lacunarity, float gain);
 #endif
 
 static inline float fractal_k(const noise_tables *t, wisp_noise_basis b, int absval, float x,
@@ -474,6 +478,8 @@ static inline float fractal_k(const noise_tables *t, wisp_noise_basis b, int abs
     int n = (int)octaves;
     float frac = octaves - (float)n;
 #if NOISE_HAVE_AVX2
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX512 && n + (frac > 0.0f) <= 8)
+        return improved_fractal1_avx512vl(t, absval, x, y, z, n, frac, lacunarity, gain);
     if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX512 && n + (frac > 0.0f) <= 16)
         return improved_fractal1_avx512(t, absval, x, y, z, n, frac, lacunarity, gain);
     if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2 && n + (frac > 0.0f) <= 8)
@@ -875,15 +881,15 @@ AVX512_INLINE __m512 avx512_fade(__m512 t)
     return _mm512_mul_ps(t3, q);
 }
 
+/* floor_split's (float)i is floor(x) + 0 (the + 0 turns floor(-0) = -0
+ * into the +0 that (float)(int)-0.0f gives), so the fraction is the same
+ * x - (float)i; the shorter dependency chain matters on the single point. */
 AVX512_INLINE __m512i avx512_floor_split(__m512 x, __m512 *frac)
 {
-    __m512i i = _mm512_cvttps_epi32(x);
-    __m512 fi = _mm512_cvtepi32_ps(i);
-    __mmask16 gt = _mm512_cmp_ps_mask(fi, x, _CMP_GT_OQ);
-    i = _mm512_mask_sub_epi32(i, gt, i, _mm512_set1_epi32(1));
-    fi = _mm512_mask_sub_ps(fi, gt, fi, _mm512_set1_ps(1.0f));
+    __m512 fi = _mm512_add_ps(_mm512_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
+                              _mm512_setzero_ps());
     *frac = _mm512_sub_ps(x, fi);
-    return i;
+    return _mm512_cvttps_epi32(fi);
 }
 
 AVX512_INLINE __m512 avx512_grad(__m512i h, __m512 x, __m512 y, __m512 z)
@@ -956,6 +962,140 @@ __attribute__((target(AVX512_TARGET), noinline)) static void avx512_wrap(__m512 
     *z = _mm512_loadu_ps(a[2]);
 }
 
+/* The same kernel on 8 lanes (AVX-512VL forms on ymm registers), for the
+ * single point's octaves: a 512-bit operation costs this CPU family two
+ * 256-bit slots, and a single point rarely needs more than 8 lanes. */
+#define AVX512VL_TARGET "avx512f,avx512bw,avx512vbmi,avx512vl"
+#define AVX512VL_INLINE static inline __attribute__((target(AVX512VL_TARGET), always_inline))
+
+typedef struct perm256 {
+    __m256i q[8]; /* perm[0..255] */
+} perm256;
+
+AVX512VL_INLINE perm256 avx512vl_perm(const noise_tables *t)
+{
+    perm256 p;
+    for (int k = 0; k < 8; k++)
+        p.q[k] = _mm256_loadu_si256((const __m256i *)(const void *)(t->perm + 32 * k));
+    return p;
+}
+
+/* perm[b] for every byte b of idx: four 64-byte lookups, picked by bits 6, 7. */
+AVX512VL_INLINE __m256i avx512vl_lookup(const perm256 *p, __m256i idx)
+{
+    __m256i r0 = _mm256_permutex2var_epi8(p->q[0], idx, p->q[1]);
+    __m256i r1 = _mm256_permutex2var_epi8(p->q[2], idx, p->q[3]);
+    __m256i r2 = _mm256_permutex2var_epi8(p->q[4], idx, p->q[5]);
+    __m256i r3 = _mm256_permutex2var_epi8(p->q[6], idx, p->q[7]);
+    __mmask32 b6 = _mm256_test_epi8_mask(idx, _mm256_set1_epi8(0x40));
+    __m256i lo = _mm256_mask_blend_epi8(b6, r0, r1), hi = _mm256_mask_blend_epi8(b6, r2, r3);
+    return _mm256_mask_blend_epi8(_mm256_movepi8_mask(idx), lo, hi);
+}
+
+AVX512VL_INLINE __m256 avx512vl_grad(__m256i h, __m256 x, __m256 y, __m256 z)
+{
+    const __m256 gxl = _mm256_setr_ps(1, -1, 1, -1, 1, -1, 1, -1);
+    const __m256 gxh = _mm256_setr_ps(0, 0, 0, 0, 1, 0, -1, 0);
+    const __m256 gyl = _mm256_setr_ps(1, 1, -1, -1, 0, 0, 0, 0);
+    const __m256 gyh = _mm256_setr_ps(1, -1, 1, -1, 1, -1, 1, -1);
+    const __m256 gzl = _mm256_setr_ps(0, 0, 0, 0, 1, 1, -1, -1);
+    const __m256 gzh = _mm256_setr_ps(1, 1, -1, -1, 0, 1, 0, -1);
+    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_permutex2var_ps(gxl, h, gxh), x),
+                                       _mm256_mul_ps(_mm256_permutex2var_ps(gyl, h, gyh), y)),
+                         _mm256_mul_ps(_mm256_permutex2var_ps(gzl, h, gzh), z));
+}
+
+AVX512VL_INLINE __m256i avx512vl_floor_split(__m256 x, __m256 *frac)
+{
+    __m256 fi = _mm256_add_ps(_mm256_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
+                              _mm256_setzero_ps());
+    *frac = _mm256_sub_ps(x, fi);
+    return _mm256_cvttps_epi32(fi);
+}
+
+AVX512VL_INLINE __m256 avx512vl_improved(const perm256 *p, __m256 x, __m256 y, __m256 z)
+{
+    const __m256i bc0 = _mm256_setr_epi32(0x00000000, 0x04040404, 0x08080808, 0x0c0c0c0c,
+                                          0x00000000, 0x04040404, 0x08080808, 0x0c0c0c0c);
+    const __m256i s0011 = _mm256_setr_epi32(0x01010000, 0x05050404, 0x09090808, 0x0d0d0c0c,
+                                            0x01010000, 0x05050404, 0x09090808, 0x0d0d0c0c);
+    const __m256i s2233 = _mm256_setr_epi32(0x03030202, 0x07070606, 0x0b0b0a0a, 0x0f0f0e0e,
+                                            0x03030202, 0x07070606, 0x0b0b0a0a, 0x0f0f0e0e);
+    const __m256i c01 = _mm256_set1_epi32(0x00000100), c0101 = _mm256_set1_epi32(0x01000100);
+    const __m256 one = _mm256_set1_ps(1.0f);
+    __m256 fx, fy, fz;
+    __m256i X = _mm256_shuffle_epi8(avx512vl_floor_split(x, &fx), bc0);
+    __m256i Y = _mm256_shuffle_epi8(avx512vl_floor_split(y, &fy), bc0);
+    __m256i Z = _mm256_shuffle_epi8(avx512vl_floor_split(z, &fz), bc0);
+    __m256 u = avx2_fade(fx), v = avx2_fade(fy), w = avx2_fade(fz);
+    __m256i r1 = avx512vl_lookup(p, _mm256_add_epi8(X, c01));
+    __m256i r2 = avx512vl_lookup(
+        p, _mm256_add_epi8(_mm256_shuffle_epi8(r1, s0011), _mm256_add_epi8(Y, c0101)));
+    __m256i zc = _mm256_add_epi8(Z, c0101);
+    __m256i ha = avx512vl_lookup(p, _mm256_add_epi8(_mm256_shuffle_epi8(r2, s0011), zc));
+    __m256i hb = avx512vl_lookup(p, _mm256_add_epi8(_mm256_shuffle_epi8(r2, s2233), zc));
+    __m256 gx = _mm256_sub_ps(fx, one), gy = _mm256_sub_ps(fy, one), gz = _mm256_sub_ps(fz, one);
+    __m256 n0 = avx2_lerp(
+        v, avx2_lerp(u, avx512vl_grad(ha, fx, fy, fz), avx512vl_grad(hb, gx, fy, fz)),
+        avx2_lerp(u, avx512vl_grad(_mm256_srli_epi32(ha, 16), fx, gy, fz),
+                  avx512vl_grad(_mm256_srli_epi32(hb, 16), gx, gy, fz)));
+    __m256 n1 = avx2_lerp(
+        v,
+        avx2_lerp(u, avx512vl_grad(_mm256_srli_epi32(ha, 8), fx, fy, gz),
+                  avx512vl_grad(_mm256_srli_epi32(hb, 8), gx, fy, gz)),
+        avx2_lerp(u, avx512vl_grad(_mm256_srli_epi32(ha, 24), fx, gy, gz),
+                  avx512vl_grad(_mm256_srli_epi32(hb, 24), gx, gy, gz)));
+    __m256 n = avx2_lerp(w, n0, n1);
+    return _mm256_min_ps(_mm256_max_ps(n, _mm256_set1_ps(-1.0f)), one);
+}
+
+/* improved_fractal1 for at most 8 octaves on the 8-lane kernel. */
+__attribute__((target(AVX512VL_TARGET))) static float improved_fractal1_avx512vl(
+    const noise_tables *t, int absval, float x, float y, float z, int n, float frac,
+    float lacunarity, float gain)
+{
+    float lv[8];
+    const int count = n + (frac > 0.0f);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __mmask8 used = _mm256_cmplt_epi32_mask(lane, _mm256_set1_epi32(count));
+    __m256 f;
+    if (lacunarity == 2.0f) {
+        f = _mm256_maskz_mov_ps(used, _mm256_setr_ps(1, 2, 4, 8, 16, 32, 64, 128));
+    } else {
+        const __m256 l = _mm256_set1_ps(lacunarity);
+        f = _mm256_maskz_mov_ps(used, _mm256_set1_ps(1.0f));
+        for (int k = 1; k < count; k++)
+            f = _mm256_mask_mul_ps(f, _mm256_cmpge_epi32_mask(lane, _mm256_set1_epi32(k)), f, l);
+    }
+    __m256 px = _mm256_mul_ps(_mm256_set1_ps(x), f);
+    __m256 py = _mm256_mul_ps(_mm256_set1_ps(y), f);
+    __m256 pz = _mm256_mul_ps(_mm256_set1_ps(z), f);
+    if (avx2_needs_wrap(px, py, pz)) {
+        float a[3][8];
+        _mm256_storeu_ps(a[0], px);
+        _mm256_storeu_ps(a[1], py);
+        _mm256_storeu_ps(a[2], pz);
+        for (int k = 0; k < 3; k++)
+            for (int i = 0; i < 8; i++)
+                a[k][i] = wrap_coord(a[k][i]);
+        px = _mm256_loadu_ps(a[0]);
+        py = _mm256_loadu_ps(a[1]);
+        pz = _mm256_loadu_ps(a[2]);
+    }
+    perm256 p = avx512vl_perm(t);
+    _mm256_storeu_ps(lv, avx512vl_improved(&p, px, py, pz));
+    float sum = 0.0f, amp = 1.0f;
+    for (int i = 0; i < n; i++) {
+        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
+        amp *= gain;
+    }
+    if (frac > 0.0f)
+        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
+    if (!(fabsf(sum) <= FLT_MAX))
+        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
+    return sum;
+}
+
 _Static_assert(NOISE_CHUNK == 16, "the AVX-512 chunk kernel is one 16-lane vector");
 
 __attribute__((target(AVX512_TARGET))) static void improved_chunk_avx512(CHUNK_ARGS)
@@ -976,10 +1116,18 @@ __attribute__((target(AVX512_TARGET))) static float improved_fractal1_avx512(
      * stores read back as one vector would stall store forwarding. */
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     const __m512 l = _mm512_set1_ps(lacunarity);
-    __m512 f = _mm512_maskz_mov_ps(_mm512_cmplt_epi32_mask(lane, _mm512_set1_epi32(count)),
-                                   _mm512_set1_ps(1.0f));
-    for (int k = 1; k < count; k++)
-        f = _mm512_mask_mul_ps(f, _mm512_cmpge_epi32_mask(lane, _mm512_set1_epi32(k)), f, l);
+    const __mmask16 used = _mm512_cmplt_epi32_mask(lane, _mm512_set1_epi32(count));
+    __m512 f;
+    if (lacunarity == 2.0f) {
+        /* The default: powers of two are exact, so the products are these. */
+        f = _mm512_maskz_mov_ps(used, _mm512_setr_ps(1.0f, 2.0f, 4.0f, 8.0f, 16.0f, 32.0f, 64.0f,
+                                                     128.0f, 256.0f, 512.0f, 1024.0f, 2048.0f,
+                                                     4096.0f, 8192.0f, 16384.0f, 32768.0f));
+    } else {
+        f = _mm512_maskz_mov_ps(used, _mm512_set1_ps(1.0f));
+        for (int k = 1; k < count; k++)
+            f = _mm512_mask_mul_ps(f, _mm512_cmpge_epi32_mask(lane, _mm512_set1_epi32(k)), f, l);
+    }
     __m512 px = _mm512_mul_ps(_mm512_set1_ps(x), f);
     __m512 py = _mm512_mul_ps(_mm512_set1_ps(y), f);
     __m512 pz = _mm512_mul_ps(_mm512_set1_ps(z), f);

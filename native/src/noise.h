@@ -33,7 +33,7 @@ typedef struct noise_tables {
 
 #define NOISE_SIMD_BASE 0
 #define NOISE_SIMD_AVX2 1
-/* (hnoise, additive) AVX-512 F+BW+VBMI: improved noise looks perm up in
+/* (hnoise, additive) AVX-512 F+BW+VBMI+VL: improved noise looks perm up in
  * registers instead of gathering; the other bases run their AVX2 kernels.
  * WISP_NOISE_SIMD=1 caps the level at AVX2. */
 #define NOISE_SIMD_AVX512 2

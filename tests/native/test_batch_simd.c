@@ -439,7 +439,8 @@ int main(int argc, char **argv)
         if (__builtin_cpu_supports("avx2"))
             want = NOISE_SIMD_AVX2;
         if (want == NOISE_SIMD_AVX2 && __builtin_cpu_supports("avx512f") &&
-            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi"))
+            __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vbmi") &&
+            __builtin_cpu_supports("avx512vl"))
             want = NOISE_SIMD_AVX512;
         CHECK(t.simd == want);
     }
