@@ -339,15 +339,16 @@ def ttable(out, r, rows, base, target, extra_head):
     row base (its time / this row's time, per run, median), for wall time
     and for CPU time (user + system), the target applying to wall time."""
     bl = dict((k, l) for k, l, _ in rows)[base]
-    out.append("| run | wall (median) | %s / this, wall (target %gx) | CPU (median) | %s / this, CPU | %s | peak RSS |"
-               % (bl, target, bl, extra_head))
+    tgt = "target %gx" % target if target else "no target"
+    out.append("| run | wall (median) | %s / this, wall (%s) | CPU (median) | %s / this, CPU | %s | peak RSS |"
+               % (bl, tgt, bl, extra_head))
     out.append("|---|---:|---:|---:|---:|---:|---:|")
     for k, label, extra in rows:
         if k == base:
             rw = rc = "1"
         else:
             w, c = ratio(r, base, k), ratio(r, base, k, "cpu")
-            rw = "**%.2fx**%s" % (w, "" if w >= target else " (missed)")
+            rw = "**%.2fx**%s" % (w, "" if not target or w >= target else " (missed)")
             rc = "%.2fx" % c
         out.append("| %s | %.3f s | %s | %.2f s | %s | %s | %s |" % (
             label, med(r[k]["t"]), rw, med(r[k]["cpu"]), rc, extra, mb(r[k]["rss"])))
@@ -504,6 +505,35 @@ def sec_shadow(args, out):
     SUMMARY["shadow"] = {"speedup": sp, "mad": d}
 
 
+def sec_cache(args, out):
+    out.append("## Density cache vs the model at every sample: examples/default.json\n")
+    why = wisp_ok(args, "render")
+    if not why and not os.path.exists(args.scene):
+        why = "examples/default.json does not exist yet"
+    if why:
+        out.append("not available (%s)\n" % why)
+        return
+    w, h = args.width, args.height
+    sc = {k: variant(args.scene, "default_cache_%s.json" % k, march={"cache": k})
+          for k in ("auto", "off")}
+    f = {k: os.path.join(WORK, "cache_%s.pfm" % k) for k in sc}
+    cmds = {k: [args.wisp, "render", sc[k], "--width", str(w), "--height", str(h),
+                "--threads", "2", "--quiet", "-o", f[k]] for k in sc}
+    try:
+        r = timed(cmds, args.runs)
+    except Failed as e:
+        out.append('not available (march.cache is not accepted: %s)\n' % e)
+        return
+    sp = ratio(r, "off", "auto")
+    d = mad(f["auto"], f["off"])
+    out.append("%dx%d, 2 threads, the scene's own integrator, shadows and steps; only march.cache "
+               "changed (auto: a voxel per view step).  No target in the issue: the cache is how "
+               "the render targets above are reached.\n" % (w, h))
+    ttable(out, r, [("off", "model at every sample", "-"),
+                    ("auto", "density cache", "%.5f vs the model" % d)], "off", None, "MAD")
+    SUMMARY["cache"] = {"speedup": sp, "mad": d}
+
+
 def sec_vdb(args, out):
     out.append("## OpenVDB vdb_render vs wisp: fog sphere\n")
     if not shutil.which("vdb_render"):
@@ -595,7 +625,7 @@ def sec_vdb(args, out):
 
 SUMMARY = {}
 LAST_CPU = [None]
-ALL_SECTIONS = "noise,bake,render,shadow,vdb"
+ALL_SECTIONS = "noise,bake,render,shadow,cache,vdb"
 WORK = ""
 
 
@@ -647,7 +677,7 @@ def main():
            "| runs | every time is the median of %d runs; every ratio is taken within one run |" % args.runs,
            ""]
     sections = {"noise": sec_noise, "bake": sec_bake, "render": sec_render,
-                "shadow": sec_shadow, "vdb": sec_vdb}
+                "shadow": sec_shadow, "cache": sec_cache, "vdb": sec_vdb}
     for name in args.only.split(","):
         t0 = time.perf_counter()
         la0 = os.getloadavg()[0]
