@@ -255,9 +255,20 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
      * sample on a face (POV-Ray's first sample of a segment sits exactly on
      * the container's entry face) can land a rounding error outside it and
      * read 0; clamping into the box makes such reads deterministic. */
+    aabb b = mv->box;
+    if (mv->cache.node) {
+        /* A cache read costs about what the skip test would, so cached
+         * volumes are read directly; the cache holds finite values >= 0,
+         * and so do its trilinear blends: nothing to sanitise. */
+        for (size_t i = 0; i < n; i++)
+            out[i] = march_cache_sample(&mv->cache, clamp_to(x[i], b.min.x, b.max.x),
+                                        clamp_to(y[i], b.min.y, b.max.y),
+                                        clamp_to(z[i], b.min.z, b.max.z));
+        sc->count.density_samples += n;
+        return;
+    }
     float cx[MARCH_CHUNK], cy[MARCH_CHUNK], cz[MARCH_CHUNK], cd[MARCH_CHUNK];
     int idx[MARCH_CHUNK];
-    aabb b = mv->box;
     const march_skip *sk = &mv->skip;
     for (size_t i0 = 0; i0 < n; i0 += MARCH_CHUNK) {
         size_t m = n - i0 < MARCH_CHUNK ? n - i0 : MARCH_CHUNK;
@@ -281,10 +292,7 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
         sc->count.skipped_samples += m - k;
         if (k == 0)
             continue;
-        if (mv->cache.node) {
-            for (size_t i = 0; i < k; i++)
-                cd[i] = march_cache_sample(&mv->cache, cx[i], cy[i], cz[i]);
-        } else if (v->model->density_batch) {
+        if (v->model->density_batch) {
             v->model->density_batch(v, k, cx, cy, cz, mc->time, cd);
         } else {
             for (size_t i = 0; i < k; i++)
