@@ -1,4 +1,4 @@
-"""The wisp panel in Properties > Object (Volume objects): model
+"""The wisp panel in Properties > Data (Volume objects): model
 parameters from the library's tables, macro shapes, optics, resolutions,
 time, and the last bake's time and error; or why the library did not load."""
 
