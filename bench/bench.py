@@ -394,6 +394,14 @@ def sec_render(args, out):
         "exact": base + ["--integrator", "exact", "-o", f["exact"]],
         "pov": pov_cmd(pov, f["pov"], w, h),
     }
+    # The same two with wisp's shadow table instead of the scene's shadow
+    # rays: not POV-Ray's algorithm, so the MAD column says how far that
+    # moves the picture.
+    scene_t = variant(scene, "default_plain_table.json", march={"shadows": "table"})
+    base_t = [wisp, "render", scene_t] + base[3:]
+    for k in ("pov37", "exact"):
+        f[k + "_t"] = os.path.join(WORK, "render_%s_table.pfm" % k)
+        cmds[k + "_t"] = base_t + ["--integrator", k, "-o", f[k + "_t"]]
     try:
         r = timed(cmds, args.runs)
     except Failed as e:
@@ -420,7 +428,8 @@ def sec_render(args, out):
         note += ", shadow_step %g -> %g" % (sstep, sstep / args.ref_div)
     if not refm:
         note = "the scene sets no march.step: the reference differs only by spp"
-    ref_scene = variant(scene, "default_reference.json", march=dict(refm, jitter=True))
+    # the reference reads the model at every sample (no density cache)
+    ref_scene = variant(scene, "default_reference.json", march=dict(refm, jitter=True, cache="off"))
     ref_cmd = [wisp, "render", ref_scene, "--width", str(w), "--height", str(h),
                "--threads", "2", "--quiet", "--integrator", "exact",
                "--spp", str(args.ref_spp), "-o", f["ref"]]
@@ -446,29 +455,39 @@ def sec_render(args, out):
             with open(key, "w") as fh:
                 fh.write("%s %.2f\n" % (hsh.hexdigest(), tref))
         e_exact, e_pov, e_pov37 = mad(f["exact"], f["ref"]), mad(f["pov"], f["ref"]), mad(f["pov37"], f["ref"])
+        e_exact_t = mad(f["exact_t"], f["ref"])
         ref_ok = True
     except Failed as e:
         ref_ok = False
         out.append("reference render failed: %s\n" % e)
     d37 = mad(f["pov37"], f["pov"])
+    d37t = mad(f["pov37_t"], f["pov"])
     r37, rex = ratio(r, "pov", "pov37"), ratio(r, "pov", "exact")
     out.append("Scene: examples/default.json%s.  " % plain)
     out.append("POV-Ray 3.7 renders the files of `wisp export-pov` (`+WT2 -A +FP16 File_Gamma=1.0`, "
-               "the df3 parse included); wisp renders the scene procedurally.  Mean absolute "
+               "the df3 parse included); wisp renders the scene from its own files, baking its "
+               "density cache at the start of each render (included in its time).  Mean absolute "
                "difference (MAD) over linear RGB in [0, 1].\n")
     rows = [("pov", "POV-Ray 3.7", "-"),
             ("pov37", "wisp `--integrator pov37`", "%.5f vs POV-Ray (target 0.002%s)" % (
-                d37, "" if d37 <= 0.002 else ", missed"))]
+                d37, "" if d37 <= 0.002 else ", missed")),
+            ("pov37_t", "wisp `--integrator pov37`, shadow table", "%.5f vs POV-Ray (target 0.002%s)" % (
+                d37t, "" if d37t <= 0.002 else ", missed"))]
     if ref_ok:
         rows.append(("exact", "wisp `exact` (defaults)", "%.5f vs reference; POV-Ray %.5f%s" % (
             e_exact, e_pov, "" if e_exact <= e_pov else " (missed: above POV-Ray's)")))
+        rows.append(("exact_t", "wisp `exact`, shadow table", "%.5f vs reference; POV-Ray %.5f%s" % (
+            e_exact_t, e_pov, "" if e_exact_t <= e_pov else " (missed: above POV-Ray's)")))
     else:
         rows.append(("exact", "wisp `exact` (defaults)", "(no reference)"))
+        rows.append(("exact_t", "wisp `exact`, shadow table", "(no reference)"))
     ttable(out, r, rows, "pov", 20, "MAD")
     if ref_ok:
         out.append("Reference: wisp exact, %d spp, %s (%.1f s).  MAD against it: wisp exact %.5f, "
                    "POV-Ray %.5f, wisp pov37 %.5f.\n" % (args.ref_spp, note, tref, e_exact, e_pov, e_pov37))
-    SUMMARY["render"] = {"pov37_speedup": r37, "pov37_mad": d37, "exact_speedup": rex}
+    SUMMARY["render"] = {"pov37_speedup": r37, "pov37_mad": d37, "exact_speedup": rex,
+                         "pov37_table_speedup": ratio(r, "pov", "pov37_t"), "pov37_table_mad": d37t,
+                         "exact_table_speedup": ratio(r, "pov", "exact_t")}
 
 
 def sec_shadow(args, out):
