@@ -623,10 +623,18 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u)
                 march_source(mc, sc, v3(sc->x[i], sc->y[i], sc->z[i]), d, sc->active, na, sc->dact,
                              &st, &S);
                 float h = len[i];
-                L.x += T.x * S.x * absorb_integral(st.x, h);
-                L.y += T.y * S.y * absorb_integral(st.y, h);
-                L.z += T.z * S.z * absorb_integral(st.z, h);
-                T = v3(T.x * expf(-st.x * h), T.y * expf(-st.y * h), T.z * expf(-st.z * h));
+                if (st.x == st.y && st.y == st.z) {
+                    /* grey extinction (the usual case): one exp, not three;
+                     * the same function of the same input, so the same bits */
+                    float ai = absorb_integral(st.x, h), e = expf(-st.x * h);
+                    L = v3(L.x + T.x * S.x * ai, L.y + T.y * S.y * ai, L.z + T.z * S.z * ai);
+                    T = v3(T.x * e, T.y * e, T.z * e);
+                } else {
+                    L.x += T.x * S.x * absorb_integral(st.x, h);
+                    L.y += T.y * S.y * absorb_integral(st.y, h);
+                    L.z += T.z * S.z * absorb_integral(st.z, h);
+                    T = v3(T.x * expf(-st.x * h), T.y * expf(-st.y * h), T.z * expf(-st.z * h));
+                }
                 if (T.x < mc->termination && T.y < mc->termination && T.z < mc->termination) {
                     /* Early termination: the rest of the ray is taken as the
                      * same medium continuing without end, which adds
