@@ -544,6 +544,16 @@ float noise_turbulence(const noise_tables *t, wisp_noise_basis b, vec3 p, float 
 float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_fractal f, vec3 p,
                          float octaves, float lacunarity, float gain)
 {
+#if NOISE_HAVE_AVX2
+    /* fractal_k's fastest case first, one call level less on the hot path. */
+    if (b == WISP_NOISE_IMPROVED && f != WISP_FRACTAL_NONE && t->simd == NOISE_SIMD_AVX512) {
+        int n = (int)octaves;
+        float frac = octaves - (float)n;
+        if (n + (frac > 0.0f) <= 8)
+            return improved_fractal1_avx512vl(t, f == WISP_FRACTAL_TURBULENCE, p.x, p.y, p.z, n,
+                                              frac, lacunarity, gain);
+    }
+#endif
     switch (f) {
     case WISP_FRACTAL_FBM: return fractal_k(t, b, 0, p.x, p.y, p.z, octaves, lacunarity, gain);
     case WISP_FRACTAL_TURBULENCE:
@@ -886,10 +896,9 @@ AVX512_INLINE __m512 avx512_fade(__m512 t)
  * x - (float)i; the shorter dependency chain matters on the single point. */
 AVX512_INLINE __m512i avx512_floor_split(__m512 x, __m512 *frac)
 {
-    __m512 fi = _mm512_add_ps(_mm512_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
-                              _mm512_setzero_ps());
-    *frac = _mm512_sub_ps(x, fi);
-    return _mm512_cvttps_epi32(fi);
+    __m512 fl = _mm512_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    *frac = _mm512_sub_ps(x, _mm512_add_ps(fl, _mm512_setzero_ps()));
+    return _mm512_cvttps_epi32(fl);
 }
 
 AVX512_INLINE __m512 avx512_grad(__m512i h, __m512 x, __m512 y, __m512 z)
@@ -968,28 +977,13 @@ __attribute__((target(AVX512_TARGET), noinline)) static void avx512_wrap(__m512 
 #define AVX512VL_TARGET "avx512f,avx512bw,avx512vbmi,avx512vl"
 #define AVX512VL_INLINE static inline __attribute__((target(AVX512VL_TARGET), always_inline))
 
-typedef struct perm256 {
-    __m256i q[8]; /* perm[0..255] */
-} perm256;
 
-AVX512VL_INLINE perm256 avx512vl_perm(const noise_tables *t)
+/* perm[b] for every byte b of idx, by the 512-bit lookup (two 128-byte
+ * lookups and a blend: fewer operations and a shorter chain than four
+ * 64-byte ymm lookups); the upper half of the result is ignored. */
+AVX512VL_INLINE __m256i avx512vl_lookup(const perm512 *p, __m256i idx)
 {
-    perm256 p;
-    for (int k = 0; k < 8; k++)
-        p.q[k] = _mm256_loadu_si256((const __m256i *)(const void *)(t->perm + 32 * k));
-    return p;
-}
-
-/* perm[b] for every byte b of idx: four 64-byte lookups, picked by bits 6, 7. */
-AVX512VL_INLINE __m256i avx512vl_lookup(const perm256 *p, __m256i idx)
-{
-    __m256i r0 = _mm256_permutex2var_epi8(p->q[0], idx, p->q[1]);
-    __m256i r1 = _mm256_permutex2var_epi8(p->q[2], idx, p->q[3]);
-    __m256i r2 = _mm256_permutex2var_epi8(p->q[4], idx, p->q[5]);
-    __m256i r3 = _mm256_permutex2var_epi8(p->q[6], idx, p->q[7]);
-    __mmask32 b6 = _mm256_test_epi8_mask(idx, _mm256_set1_epi8(0x40));
-    __m256i lo = _mm256_mask_blend_epi8(b6, r0, r1), hi = _mm256_mask_blend_epi8(b6, r2, r3);
-    return _mm256_mask_blend_epi8(_mm256_movepi8_mask(idx), lo, hi);
+    return _mm512_castsi512_si256(avx512_lookup(p, _mm512_castsi256_si512(idx)));
 }
 
 AVX512VL_INLINE __m256 avx512vl_grad(__m256i h, __m256 x, __m256 y, __m256 z)
@@ -1007,13 +1001,12 @@ AVX512VL_INLINE __m256 avx512vl_grad(__m256i h, __m256 x, __m256 y, __m256 z)
 
 AVX512VL_INLINE __m256i avx512vl_floor_split(__m256 x, __m256 *frac)
 {
-    __m256 fi = _mm256_add_ps(_mm256_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC),
-                              _mm256_setzero_ps());
-    *frac = _mm256_sub_ps(x, fi);
-    return _mm256_cvttps_epi32(fi);
+    __m256 fl = _mm256_roundscale_ps(x, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    *frac = _mm256_sub_ps(x, _mm256_add_ps(fl, _mm256_setzero_ps()));
+    return _mm256_cvttps_epi32(fl);
 }
 
-AVX512VL_INLINE __m256 avx512vl_improved(const perm256 *p, __m256 x, __m256 y, __m256 z)
+AVX512VL_INLINE __m256 avx512vl_improved(const perm512 *p, __m256 x, __m256 y, __m256 z)
 {
     const __m256i bc0 = _mm256_setr_epi32(0x00000000, 0x04040404, 0x08080808, 0x0c0c0c0c,
                                           0x00000000, 0x04040404, 0x08080808, 0x0c0c0c0c);
@@ -1054,7 +1047,6 @@ __attribute__((target(AVX512VL_TARGET))) static float improved_fractal1_avx512vl
     const noise_tables *t, int absval, float x, float y, float z, int n, float frac,
     float lacunarity, float gain)
 {
-    float lv[8];
     const int count = n + (frac > 0.0f);
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __mmask8 used = _mm256_cmplt_epi32_mask(lane, _mm256_set1_epi32(count));
@@ -1082,7 +1074,8 @@ __attribute__((target(AVX512VL_TARGET))) static float improved_fractal1_avx512vl
         py = _mm256_loadu_ps(a[1]);
         pz = _mm256_loadu_ps(a[2]);
     }
-    perm256 p = avx512vl_perm(t);
+    float lv[8];
+    perm512 p = avx512_perm(t);
     _mm256_storeu_ps(lv, avx512vl_improved(&p, px, py, pz));
     float sum = 0.0f, amp = 1.0f;
     for (int i = 0; i < n; i++) {
