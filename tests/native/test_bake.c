@@ -213,12 +213,60 @@ static void test_limits(void)
     wisp_volume_destroy(v);
 }
 
+/* A grid of many report intervals (64^3 = 4096 rows of 64, a report about
+ * every 2^16 voxels = 1024 rows), and a cloud whose rows differ in cost
+ * (empty rows are culled early), baked by rows taken from a shared counter:
+ * the same bits for 1, 2 and 3 threads, progress only from the caller,
+ * monotone, with intermediate reports and 1.0 last. */
+static void test_rows_and_reports(void)
+{
+    wisp_volume *v;
+    CHECK_OK(ctx, wisp_volume_create(ctx, "cloud", &v));
+    wisp_primitive p;
+    memset(&p, 0, sizeof p);
+    p.type = WISP_PRIM_SPHERE;
+    p.center[0] = 0.3;
+    p.radius = 0.45;
+    CHECK_OK(ctx, wisp_volume_add_primitive(v, &p));
+    CHECK_OK(ctx, wisp_volume_commit(v));
+    const size_t n = 64, voxels = n * n * n;
+    wisp_grid *g[3] = {NULL, NULL, NULL};
+    for (int t = 0; t < 3; t++) {
+        progress_log log = {pthread_self(), 0, 0, 0, 0, 0.0};
+        CHECK_OK(ctx, wisp_context_set_threads(ctx, t + 1));
+        CHECK_OK(ctx, wisp_bake(v, n, n, n, 0.0, on_progress, &log, &g[t]));
+        CHECK(log.wrong_thread == 0 && log.non_monotone == 0);
+        CHECK(log.last == 1.0);
+        /* One thread: 0, after 1024, 2048 and 3072 rows, 1.  With more,
+         * the caller reports only between its own rows, so it may skip
+         * reports (even all between 0 and 1, if the scheduler starves it),
+         * never add one. */
+        if (t == 0)
+            CHECK(log.calls == 5);
+        else
+            CHECK(log.calls >= 2 && log.calls <= 5);
+    }
+    if (g[0] && g[1] && g[2]) {
+        const float *a = wisp_grid_data_const(g[0]);
+        CHECK(memcmp(a, wisp_grid_data_const(g[1]), voxels * sizeof(float)) == 0);
+        CHECK(memcmp(a, wisp_grid_data_const(g[2]), voxels * sizeof(float)) == 0);
+        size_t nonzero = 0;
+        for (size_t i = 0; i < voxels; i++)
+            nonzero += a[i] > 0.0f;
+        CHECK(nonzero > 0 && nonzero < voxels / 2); /* a puff, not a fill */
+    }
+    for (int t = 0; t < 3; t++)
+        wisp_grid_destroy(g[t]);
+    wisp_volume_destroy(v);
+}
+
 int main(void)
 {
     wisp_context_create(&ctx);
     test_centres_and_threads();
     test_uniform_exact();
     test_cancel();
+    test_rows_and_reports();
     test_limits();
     wisp_context_destroy(ctx);
     return check_summary();
