@@ -260,10 +260,7 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
         /* A cache read costs about what the skip test would, so cached
          * volumes are read directly; the cache holds finite values >= 0,
          * and so do its trilinear blends: nothing to sanitise. */
-        for (size_t i = 0; i < n; i++)
-            out[i] = march_cache_sample(&mv->cache, clamp_to(x[i], b.min.x, b.max.x),
-                                        clamp_to(y[i], b.min.y, b.max.y),
-                                        clamp_to(z[i], b.min.z, b.max.z));
+        march_cache_sample_batch(&mv->cache, b, n, x, y, z, out);
         sc->count.density_samples += n;
         return;
     }

@@ -1,6 +1,7 @@
 /* march_cache.c: building the density caches of march_cache.h. */
 #include "march_cache.h"
 
+#include <immintrin.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -154,17 +155,124 @@ static wisp_status build_procedural(march_cache *c, const wisp_volume *v, int re
     return WISP_STATUS_OK;
 }
 
+/* The AVX2 path is used when the CPU has it, unless WISP_NOISE_SIMD=0 asks
+ * for the portable kernels everywhere (as it does for the noise). */
+static int want_avx2(void)
+{
+    const char *env = getenv("WISP_NOISE_SIMD");
+    return __builtin_cpu_supports("avx2") && !(env && env[0] == '0');
+}
+
 wisp_status march_cache_build(march_cache *c, const wisp_volume *v, int res, float t,
                               wisp_progress_fn progress, void *user)
 {
     memset(c, 0, sizeof *c);
     if (!march_cache_wanted(v))
         return WISP_STATUS_OK;
-    if (v->model == &density_grid_model)
-        return build_grid(c, v);
-    if (res < 1)
-        return WISP_STATUS_OK;
-    return build_procedural(c, v, res, t, progress, user);
+    wisp_status s = v->model == &density_grid_model
+                        ? build_grid(c, v)
+                        : res < 1 ? WISP_STATUS_OK : build_procedural(c, v, res, t, progress, user);
+    if (c->node && c->n[0] * c->n[1] * c->n[2] < 0x7fffffff) /* 32-bit gather offsets */
+        c->avx2 = want_avx2();
+    return s;
+}
+
+static inline float clamp_to(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
+
+/* x > lo ? (x < hi ? x : hi) : lo, lane by lane (NaN fails both compares) */
+__attribute__((target("avx2"))) static inline __m256 clamp8(__m256 x, __m256 lo, __m256 hi)
+{
+    __m256 inner = _mm256_blendv_ps(hi, x, _mm256_cmp_ps(x, hi, _CMP_LT_OQ));
+    return _mm256_blendv_ps(lo, inner, _mm256_cmp_ps(x, lo, _CMP_GT_OQ));
+}
+
+/* One axis: the node index and the fraction, with march_cache_sample's
+ * clamps (i < 0: 0 and fraction 0; i > n - 2: n - 2 and fraction 1). */
+__attribute__((target("avx2"))) static inline __m256i axis8(__m256 u, int n, __m256 *frac)
+{
+    __m256 fu = _mm256_floor_ps(u);
+    __m256i i = _mm256_cvttps_epi32(fu);
+    __m256 a = _mm256_sub_ps(u, fu);
+    __m256i zero = _mm256_setzero_si256(), top = _mm256_set1_epi32(n - 2);
+    __m256i below = _mm256_cmpgt_epi32(zero, i);
+    i = _mm256_blendv_epi8(i, zero, below);
+    a = _mm256_blendv_ps(a, _mm256_setzero_ps(), _mm256_castsi256_ps(below));
+    __m256i above = _mm256_cmpgt_epi32(i, top);
+    i = _mm256_blendv_epi8(i, top, above);
+    a = _mm256_blendv_ps(a, _mm256_set1_ps(1.0f), _mm256_castsi256_ps(above));
+    *frac = a;
+    return i;
+}
+
+__attribute__((target("avx2"))) static inline __m256 lerp8(__m256 a, __m256 p0, __m256 p1)
+{
+    return _mm256_add_ps(p0, _mm256_mul_ps(a, _mm256_sub_ps(p1, p0)));
+}
+
+__attribute__((target("avx2"))) static size_t sample_avx2(const march_cache *c, aabb b, size_t n,
+                                                          const float *x, const float *y,
+                                                          const float *z, float *out)
+{
+    const __m256 lox = _mm256_set1_ps(b.min.x), hix = _mm256_set1_ps(b.max.x);
+    const __m256 loy = _mm256_set1_ps(b.min.y), hiy = _mm256_set1_ps(b.max.y);
+    const __m256 loz = _mm256_set1_ps(b.min.z), hiz = _mm256_set1_ps(b.max.z);
+    const __m256 ox = _mm256_set1_ps(c->origin.x), oy = _mm256_set1_ps(c->origin.y),
+                 oz = _mm256_set1_ps(c->origin.z);
+    const __m256 ix = _mm256_set1_ps(c->inv_h.x), iy = _mm256_set1_ps(c->inv_h.y),
+                 iz = _mm256_set1_ps(c->inv_h.z);
+    const __m256 ux_top = _mm256_set1_ps((float)(c->n[0] - 1)),
+                 uy_top = _mm256_set1_ps((float)(c->n[1] - 1)),
+                 uz_top = _mm256_set1_ps((float)(c->n[2] - 1));
+    const int sy = c->n[0], sz = c->n[0] * c->n[1];
+    const __m256i vsy = _mm256_set1_epi32(sy), vsz = _mm256_set1_epi32(sz);
+    size_t i0 = 0;
+    for (; i0 + 8 <= n; i0 += 8) {
+        __m256 u = _mm256_mul_ps(_mm256_sub_ps(clamp8(_mm256_loadu_ps(x + i0), lox, hix), ox), ix);
+        __m256 v = _mm256_mul_ps(_mm256_sub_ps(clamp8(_mm256_loadu_ps(y + i0), loy, hiy), oy), iy);
+        __m256 w = _mm256_mul_ps(_mm256_sub_ps(clamp8(_mm256_loadu_ps(z + i0), loz, hiz), oz), iz);
+        __m256 inside = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+        if (c->half_open) {
+            const __m256 zero = _mm256_setzero_ps();
+            inside = _mm256_and_ps(_mm256_cmp_ps(u, zero, _CMP_GE_OQ), _mm256_cmp_ps(v, zero, _CMP_GE_OQ));
+            inside = _mm256_and_ps(inside, _mm256_cmp_ps(w, zero, _CMP_GE_OQ));
+            inside = _mm256_and_ps(inside, _mm256_cmp_ps(u, ux_top, _CMP_LT_OQ));
+            inside = _mm256_and_ps(inside, _mm256_cmp_ps(v, uy_top, _CMP_LT_OQ));
+            inside = _mm256_and_ps(inside, _mm256_cmp_ps(w, uz_top, _CMP_LT_OQ));
+        }
+        __m256 a, bb, g;
+        __m256i i = axis8(u, c->n[0], &a), j = axis8(v, c->n[1], &bb), k = axis8(w, c->n[2], &g);
+        /* outside lanes read node 0 (any valid node) and are zeroed below */
+        __m256i base = _mm256_add_epi32(i, _mm256_add_epi32(_mm256_mullo_epi32(j, vsy),
+                                                            _mm256_mullo_epi32(k, vsz)));
+        base = _mm256_and_si256(base, _mm256_castps_si256(inside));
+        const __m256i one = _mm256_set1_epi32(1);
+        __m256i b_y = _mm256_add_epi32(base, vsy), b_z = _mm256_add_epi32(base, vsz);
+        __m256i b_yz = _mm256_add_epi32(b_z, vsy);
+        const float *nd = c->node;
+        __m256 p000 = _mm256_i32gather_ps(nd, base, 4);
+        __m256 p100 = _mm256_i32gather_ps(nd, _mm256_add_epi32(base, one), 4);
+        __m256 p010 = _mm256_i32gather_ps(nd, b_y, 4);
+        __m256 p110 = _mm256_i32gather_ps(nd, _mm256_add_epi32(b_y, one), 4);
+        __m256 p001 = _mm256_i32gather_ps(nd, b_z, 4);
+        __m256 p101 = _mm256_i32gather_ps(nd, _mm256_add_epi32(b_z, one), 4);
+        __m256 p011 = _mm256_i32gather_ps(nd, b_yz, 4);
+        __m256 p111 = _mm256_i32gather_ps(nd, _mm256_add_epi32(b_yz, one), 4);
+        __m256 c00 = lerp8(a, p000, p100), c10 = lerp8(a, p010, p110);
+        __m256 c01 = lerp8(a, p001, p101), c11 = lerp8(a, p011, p111);
+        __m256 c0 = lerp8(bb, c00, c10), c1 = lerp8(bb, c01, c11);
+        _mm256_storeu_ps(out + i0, _mm256_and_ps(lerp8(g, c0, c1), inside));
+    }
+    return i0;
+}
+
+void march_cache_sample_batch(const march_cache *c, aabb b, size_t n, const float *x,
+                              const float *y, const float *z, float *out)
+{
+    size_t i = c->avx2 ? sample_avx2(c, b, n, x, y, z, out) : 0;
+    for (; i < n; i++)
+        out[i] = march_cache_sample(c, clamp_to(x[i], b.min.x, b.max.x),
+                                    clamp_to(y[i], b.min.y, b.max.y),
+                                    clamp_to(z[i], b.min.z, b.max.z));
 }
 
 void march_cache_release(march_cache *c)

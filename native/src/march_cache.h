@@ -57,6 +57,8 @@ typedef struct march_cache {
     vec3 inv_h;      /* nodes per metre on each axis */
     int half_open;   /* grid volumes: 0 where u < 0 or u >= n - 1 on an axis */
     size_t voxels;   /* voxels baked (procedural) or copied (grid) */
+    int avx2;        /* march_cache_sample_batch may use its AVX2 path (the CPU has
+                      * it and WISP_NOISE_SIMD is not 0) */
 } march_cache;
 
 /* Whether volume v's model is one the marcher caches (gas, cloud; grid
@@ -101,5 +103,12 @@ static inline float march_cache_sample(const march_cache *c, float x, float y, f
     float c0 = c00 + b * (c10 - c00), c1 = c01 + b * (c11 - c01);
     return c0 + g * (c1 - c0);
 }
+
+/* march_cache_sample at n points, each first clamped into box (NaN to its
+ * min): the same bits as the scalar form, eight points at a time with AVX2
+ * when c->avx2 (IEEE single operations in the scalar's order, no fused
+ * multiply-add; tests/native/test_render_cache.c compares the two). */
+void march_cache_sample_batch(const march_cache *c, aabb box, size_t n, const float *x,
+                              const float *y, const float *z, float *out);
 
 #endif

@@ -19,7 +19,10 @@
  * - Empty-space skipping from the cache is exact for the cache: images are
  *   bit-identical with skip on and off with the cache on.
  * - Uniform volumes are never cached: the analytic tests keep their exact
- *   box edges. */
+ *   box edges.
+ * - The batch sampler (AVX2 when the CPU has it) gives the scalar
+ *   sampler's bits at 10^5 points in and around the bounds, NaN included,
+ *   for a grid cache and a procedural one. */
 #include <math.h>
 
 #include "march.h"
@@ -73,6 +76,47 @@ static float urand(void)
     return (float)(rng >> 8) / 16777216.0f;
 }
 
+/* Batch against scalar, bit for bit, at points in and around box. */
+static void check_batch(march_cache *c, aabb box, const char *what)
+{
+    enum { N = 100003 }; /* not a multiple of 8: the scalar tail runs too */
+    float *x = malloc(4 * N * sizeof(float));
+    if (!x) {
+        CHECK(x != NULL);
+        return;
+    }
+    float *y = x + N, *z = y + N, *out = z + N;
+    vec3 lo = box.min, hi = box.max, ext = v3_sub(hi, lo);
+    for (int i = 0; i < N; i++) {
+        x[i] = lo.x + ext.x * (1.2f * urand() - 0.1f);
+        y[i] = lo.y + ext.y * (1.2f * urand() - 0.1f);
+        z[i] = lo.z + ext.z * (1.2f * urand() - 0.1f);
+    }
+    x[5] = NAN;
+    y[17] = NAN;
+    z[N - 2] = NAN;
+    x[9] = hi.x; /* faces exactly */
+    y[10] = lo.y;
+    int avx2 = c->avx2;
+    march_cache_sample_batch(c, box, N, x, y, z, out);
+    c->avx2 = 0;
+    int same = 1;
+    for (int i = 0; i < N && same; i++) {
+        float px = x[i] > lo.x ? (x[i] < hi.x ? x[i] : hi.x) : lo.x;
+        float py = y[i] > lo.y ? (y[i] < hi.y ? y[i] : hi.y) : lo.y;
+        float pz = z[i] > lo.z ? (z[i] < hi.z ? z[i] : hi.z) : lo.z;
+        float want = march_cache_sample(c, px, py, pz);
+        same = memcmp(&want, &out[i], sizeof want) == 0;
+        if (!same)
+            fprintf(stderr, "%s: point %d: batch %.9g, scalar %.9g\n", what, i, out[i], want);
+    }
+    c->avx2 = avx2;
+    printf("%s: batch sampler (avx2 %d) equals the scalar one at %d points: %s\n", what, avx2, N,
+           same ? "yes" : "no");
+    CHECK(same);
+    free(x);
+}
+
 static void test_grid(wisp_context *ctx)
 {
     enum { NX = 7, NY = 5, NZ = 4 };
@@ -106,6 +150,8 @@ static void test_grid(wisp_context *ctx)
     }
     printf("grid: cache vs model, worst of 20000 points %.3g (max value %.3g)\n", worst, mx * 1.5);
     CHECK(worst <= 1e-5 * mx * 1.5);
+    if (c.node)
+        check_batch(&c, v->bounds, "grid");
     march_cache_release(&c);
     wisp_volume_destroy(v);
     /* interpolate 0 (nearest) is left to the model */
@@ -160,6 +206,7 @@ static void test_cloud_nodes(wisp_context *ctx)
                "(max density %.3g)\n", worst, worst_face, mx);
         CHECK(worst <= 1e-4 * mx);
         CHECK(worst_face <= 1e-4 * mx);
+        check_batch(&c, b, "cloud");
     }
     free(baked);
     march_cache_release(&c);
