@@ -17,8 +17,14 @@
  * (bench.py then takes the thread scaling from `wisp bake --threads`).
  * CPU time of the process (all threads) is reported beside wall time: on a
  * shared machine it shows the work done while the wall clock shows the load.
+ * "ceiling_2" is what the machine allowed in the same minute: the wall time
+ * of one thread doing a fixed arithmetic loop over that of two threads doing
+ * half of it each (no memory, no sharing: 2.0 on two free cores), the median
+ * of as many measurements as bake runs.  A 1T/2T bake ratio near it means
+ * the bake scales as far as the machine lets anything scale.
  */
 #define _POSIX_C_SOURCE 200809L
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,6 +76,37 @@ static long peak_rss_kb(void)
             kb = strtol(line + 6, NULL, 10);
     fclose(f);
     return kb;
+}
+
+/* The ceiling's loop: a dependent multiply-add chain the compiler cannot
+ * shorten (the result is stored to a volatile). */
+static volatile double spin_sink;
+
+static void *spin(void *arg)
+{
+    const long n = *(const long *)arg;
+    double x = 1.0;
+    for (long i = 0; i < n; i++)
+        x = x * 1.0000001 + 1e-9;
+    spin_sink = x;
+    return NULL;
+}
+
+/* Wall time of one thread spinning n over that of two spinning n/2 each. */
+static double parallel_ceiling(long n)
+{
+    double t0 = now_s();
+    spin(&n);
+    double one = now_s() - t0;
+    long half = n / 2;
+    pthread_t th;
+    t0 = now_s();
+    if (pthread_create(&th, NULL, spin, &half) != 0)
+        return 0.0;
+    spin(&half);
+    pthread_join(th, NULL);
+    double two = now_s() - t0;
+    return two > 0.0 ? one / two : 0.0;
 }
 
 /* A cloud made through the API: the model's defaults over one sphere. */
@@ -134,7 +171,7 @@ int main(int argc, char **argv)
     size_t n = (size_t)res;
     double voxels = (double)n * (double)n * (double)n;
     double t1[MAX_RUNS] = {0}, t2[MAX_RUNS] = {0}, c1[MAX_RUNS] = {0}, c2[MAX_RUNS] = {0};
-    double sp[MAX_RUNS] = {0}, tw[MAX_RUNS];
+    double sp[MAX_RUNS] = {0}, tw[MAX_RUNS], ceil2[MAX_RUNS] = {0};
     wisp_grid *keep = NULL;
     int pairs = bake_runs > 0 ? bake_runs : 1;
     for (int r = 0; r < pairs; r++) {
@@ -156,6 +193,7 @@ int main(int argc, char **argv)
                 wisp_grid_destroy(g);
         }
         sp[r] = t1[r] > 0 ? t1[r] / t2[r] : 0.0;
+        ceil2[r] = parallel_ceiling(200000000L); /* about 0.4 s on one free core */
     }
     /* Check that the bake is not trivially empty: a cloud has density. */
     const float *d = wisp_grid_data_const(keep);
@@ -188,6 +226,7 @@ int main(int argc, char **argv)
            "\"cpu2_s\": %.4f, \"mvox_s_1\": %.3f, \"mvox_s_2\": %.3f, \"speedup_2\": %.4f,\n",
            bake_runs, m1, m2, q1, q2, m1 > 0 ? voxels / m1 / 1e6 : 0.0, voxels / m2 / 1e6,
            median(sp, pairs));
+    printf(" \"ceiling_2\": %.4f,\n", median(ceil2, pairs));
     printf(" \"df3_bytes\": %.0f, \"df3_write_s\": %.4f, \"df3_mb_s\": %.1f, \"peak_rss_kb\": %ld}\n",
            bytes, mw, bytes / mw / 1e6, peak_rss_kb());
     wisp_grid_destroy(keep);
