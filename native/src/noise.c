@@ -901,14 +901,32 @@ AVX512_INLINE __m512i avx512_floor_split(__m512 x, __m512 *frac)
     return _mm512_cvttps_epi32(fl);
 }
 
+/* g x for g in {1, -1, 0} without the multiply: with the 32-bit mask d =
+ * 0x7fffffff, 0xffffffff or 0, the sign bit becomes sign(x) ^ d and the other
+ * bits x & d, i.e. x, -x or 0 with the sign of x, which are exactly 1 x,
+ * -1 x and 0 x (one vpternlogd: truth table 0x68 of (x, d, sign mask)). */
+#define GM_P 0x7fffffff
+#define GM_M -1
+#define GM_0 0
+
+AVX512_INLINE __m512 avx512_gmul(__m512i d, __m512 x)
+{
+    return _mm512_castsi512_ps(_mm512_ternarylogic_epi32(
+        _mm512_castps_si512(x), d, _mm512_set1_epi32((int)0x80000000u), 0x68));
+}
+
 AVX512_INLINE __m512 avx512_grad(__m512i h, __m512 x, __m512 y, __m512 z)
 {
-    const __m512 gx = _mm512_setr_ps(1, -1, 1, -1, 1, -1, 1, -1, 0, 0, 0, 0, 1, 0, -1, 0);
-    const __m512 gy = _mm512_setr_ps(1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1);
-    const __m512 gz = _mm512_setr_ps(0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1);
-    return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(_mm512_permutexvar_ps(h, gx), x),
-                                       _mm512_mul_ps(_mm512_permutexvar_ps(h, gy), y)),
-                         _mm512_mul_ps(_mm512_permutexvar_ps(h, gz), z));
+    /* the columns of grad02_table as masks */
+    const __m512i gx = _mm512_setr_epi32(GM_P, GM_M, GM_P, GM_M, GM_P, GM_M, GM_P, GM_M, GM_0, GM_0,
+                                         GM_0, GM_0, GM_P, GM_0, GM_M, GM_0);
+    const __m512i gy = _mm512_setr_epi32(GM_P, GM_P, GM_M, GM_M, GM_0, GM_0, GM_0, GM_0, GM_P, GM_M,
+                                         GM_P, GM_M, GM_P, GM_M, GM_P, GM_M);
+    const __m512i gz = _mm512_setr_epi32(GM_0, GM_0, GM_0, GM_0, GM_P, GM_P, GM_M, GM_M, GM_P, GM_P,
+                                         GM_M, GM_M, GM_0, GM_P, GM_0, GM_M);
+    return _mm512_add_ps(_mm512_add_ps(avx512_gmul(_mm512_permutexvar_epi32(h, gx), x),
+                                       avx512_gmul(_mm512_permutexvar_epi32(h, gy), y)),
+                         avx512_gmul(_mm512_permutexvar_epi32(h, gz), z));
 }
 
 AVX512_INLINE __m512 avx512_improved(const perm512 *p, __m512 x, __m512 y, __m512 z)
@@ -986,17 +1004,25 @@ AVX512VL_INLINE __m256i avx512vl_lookup(const perm512 *p, __m256i idx)
     return _mm512_castsi512_si256(avx512_lookup(p, _mm512_castsi256_si512(idx)));
 }
 
+AVX512VL_INLINE __m256 avx512vl_gmul(__m256i d, __m256 x)
+{
+    return _mm256_castsi256_ps(_mm256_ternarylogic_epi32(
+        _mm256_castps_si256(x), d, _mm256_set1_epi32((int)0x80000000u), 0x68));
+}
+
+/* avx512_grad on 8 lanes: 16-row columns as two 8-row halves (vpermi2d). */
 AVX512VL_INLINE __m256 avx512vl_grad(__m256i h, __m256 x, __m256 y, __m256 z)
 {
-    const __m256 gxl = _mm256_setr_ps(1, -1, 1, -1, 1, -1, 1, -1);
-    const __m256 gxh = _mm256_setr_ps(0, 0, 0, 0, 1, 0, -1, 0);
-    const __m256 gyl = _mm256_setr_ps(1, 1, -1, -1, 0, 0, 0, 0);
-    const __m256 gyh = _mm256_setr_ps(1, -1, 1, -1, 1, -1, 1, -1);
-    const __m256 gzl = _mm256_setr_ps(0, 0, 0, 0, 1, 1, -1, -1);
-    const __m256 gzh = _mm256_setr_ps(1, 1, -1, -1, 0, 1, 0, -1);
-    return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(_mm256_permutex2var_ps(gxl, h, gxh), x),
-                                       _mm256_mul_ps(_mm256_permutex2var_ps(gyl, h, gyh), y)),
-                         _mm256_mul_ps(_mm256_permutex2var_ps(gzl, h, gzh), z));
+    const __m256i gxl = _mm256_setr_epi32(GM_P, GM_M, GM_P, GM_M, GM_P, GM_M, GM_P, GM_M);
+    const __m256i gxh = _mm256_setr_epi32(GM_0, GM_0, GM_0, GM_0, GM_P, GM_0, GM_M, GM_0);
+    const __m256i gyl = _mm256_setr_epi32(GM_P, GM_P, GM_M, GM_M, GM_0, GM_0, GM_0, GM_0);
+    const __m256i gyh = _mm256_setr_epi32(GM_P, GM_M, GM_P, GM_M, GM_P, GM_M, GM_P, GM_M);
+    const __m256i gzl = _mm256_setr_epi32(GM_0, GM_0, GM_0, GM_0, GM_P, GM_P, GM_M, GM_M);
+    const __m256i gzh = _mm256_setr_epi32(GM_P, GM_P, GM_M, GM_M, GM_0, GM_P, GM_0, GM_M);
+    return _mm256_add_ps(
+        _mm256_add_ps(avx512vl_gmul(_mm256_permutex2var_epi32(gxl, h, gxh), x),
+                      avx512vl_gmul(_mm256_permutex2var_epi32(gyl, h, gyh), y)),
+        avx512vl_gmul(_mm256_permutex2var_epi32(gzl, h, gzh), z));
 }
 
 AVX512VL_INLINE __m256i avx512vl_floor_split(__m256 x, __m256 *frac)
