@@ -94,9 +94,9 @@ int cmd_info(int argc, char **argv)
     }
     double mean = n ? sum / (double)n : 0;
     /* A df3's width is only in its size (POVRAY.md 1); a vdb holds floats. */
-    int bytes = 4;
-    if (df3 && n)
-        bytes = (int)(((unsigned long long)st.st_size - 6) / n);
+    int bytes = 4; /* 0 for an empty df3: it has no voxels to give a width */
+    if (df3)
+        bytes = n ? (int)(((unsigned long long)st.st_size - 6) / n) : 0;
     const char *format = df3 ? "df3" : "vdb";
 
     if (json) {
@@ -117,8 +117,10 @@ int cmd_info(int argc, char **argv)
         printf(", \"nonzero\": %zu}\n", nonzero);
     } else {
         printf("file           %s\n", path);
-        if (df3)
+        if (df3 && bytes)
             printf("format         df3, %d-bit big-endian unsigned\n", bytes * 8);
+        else if (df3)
+            printf("format         df3, no voxels (the width is unknown)\n");
         else
             printf("format         OpenVDB, float\n");
         printf("dimensions     %zu x %zu x %zu (%zu voxels)\n", d[0], d[1], d[2], n);

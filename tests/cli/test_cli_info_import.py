@@ -33,6 +33,17 @@ def test_info_values_against_an_independent_reader(tmp_path):
     assert i["mean"] == pytest.approx(sum(vals) / len(vals) / 255, abs=1e-7)
 
 
+def test_info_empty_df3(tmp_path):
+    """A df3 with a zero size (POVRAY.md 1: POV-Ray reads it as density 0)
+    has no voxels to tell its width from: info says so instead of guessing."""
+    out = tmp_path / "empty.df3"
+    out.write_bytes(bytes([0, 0, 0, 4, 0, 4]))  # 0 x 4 x 4, big-endian header only
+    i = info(out)
+    assert i["dims"] == [0, 4, 4] and i["voxels"] == 0 and i["bytes_per_voxel"] == 0
+    r = run("info", out)
+    assert r.returncode == 0 and "no voxels" in r.stdout and "bit" not in r.stdout
+
+
 @pytest.mark.parametrize("name", ["truncated.df3", "trailing.df3"])
 def test_info_broken_df3(name):
     r = run("info", os.path.join(BAD_DIR, name))
