@@ -107,6 +107,9 @@ class WISP_OT_export_pov(bpy.types.Operator, ExportHelper):
                 load_image(run_povray(paths[0], wd, ht))
                 msg += " and rendered it with POV-Ray"
             self.report({"INFO"}, msg)
+            note = scene_dict.limitations(context.scene, context.evaluated_depsgraph_get())
+            if note:
+                self.report({"WARNING"}, "wisp: " + note)
             return {"FINISHED"}
         except errors as e:
             self.report({"ERROR"}, "wisp: POV-Ray export: %s" % e)

@@ -374,6 +374,9 @@ class WISP_OT_render_preview(bpy.types.Operator):
             image.update()
             self.report({"INFO"}, "wisp: rendered %dx%d in %.2f s"
                         % (width, height, time.perf_counter() - t0))
+            note = scene_dict.limitations(sc, dg)
+            if note:
+                self.report({"WARNING"}, "wisp: " + note)
             return {"FINISHED"}
         except _errors() as e:
             self.report({"ERROR"}, "wisp: render preview: %s" % e)

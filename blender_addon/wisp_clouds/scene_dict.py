@@ -100,6 +100,30 @@ def scene_dict(scene, depsgraph=None, width=None, height=None, spp=1):
     return d
 
 
+def limitations(scene, depsgraph=None):
+    """What the wisp scene cannot carry over from Blender, as one sentence
+    for a WARNING report, or "": wisp volumes are axis-aligned boxes
+    (rotation is dropped) and the library takes one time per render or
+    export (the first volume's)."""
+    from . import spec as _spec
+    obs = wisp_objects(scene)
+    notes = []
+    rotated = [ob.name for ob in obs
+               if abs(ob.matrix_world.to_quaternion().angle) > 1e-6]
+    if rotated:
+        notes.append("rotation of %s is ignored (wisp volumes are axis-aligned)"
+                     % ", ".join(rotated))
+    if len(obs) > 1:
+        times = []
+        for ob in obs:
+            ev = ob.evaluated_get(depsgraph) if depsgraph is not None else ob
+            times.append(_spec.wisp_time(ev.wisp, scene))
+        if max(times) - min(times) > 1e-9:
+            notes.append("every volume uses %s's time %.4g s (one time per render)"
+                         % (obs[0].name, times[0]))
+    return "; ".join(notes)
+
+
 def scene_time(scene, depsgraph=None):
     """The wisp time of the first wisp volume (the library takes one time
     per render or export)."""

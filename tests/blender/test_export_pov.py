@@ -59,4 +59,13 @@ names = sorted(f for f in os.listdir(T.TMP) if f.startswith("anim"))
 T.check(names == ["anim_0001.pov", "anim_0001_wisp_Cloud_0001.df3", "anim_0002.pov",
                   "anim_0002_wisp_Cloud_0002.df3"],
         "one .pov and one per-frame df3 per frame: %s" % names)
+
+# What wisp cannot carry over is said, not silently dropped: an unrotated
+# single volume has nothing to report; a rotated one is named.
+from wisp_clouds import scene_dict  # noqa: E402
+T.check(scene_dict.limitations(sc) == "", "nothing to warn about: %r" % scene_dict.limitations(sc))
+ob.rotation_euler = (0.0, 0.0, 0.5)
+bpy.context.view_layer.update()
+note = scene_dict.limitations(sc)
+T.check("rotation" in note and ob.name in note, "a rotated volume is named: %r" % note)
 T.done()
