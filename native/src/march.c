@@ -39,6 +39,9 @@
 #define MARCH_MAX_STEPS (1u << 16)
 /* A shadow ray stops in a volume once exp(-od) < 1e-5 in every channel. */
 #define MARCH_SHADOW_OPAQUE 11.5f
+/* Live runs of one view-ray segment that empty-space skipping tracks; a
+ * segment with more is marched whole. */
+#define MARCH_RUNS 64
 
 /* Clamp to [lo, hi] with NaN going to lo, as fminf(fmaxf(x, lo), hi);
  * written as compares because without -ffinite-math-only GCC calls libm's
@@ -591,9 +594,44 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u)
          * step; every sample sits at the middle of its step, so the rule stays
          * second-order for any u. */
         size_t nsteps = n + 1;
+        /* Empty-space skipping along the ray: with one volume here and its
+         * empty-cell grid, only the steps whose samples can fall in live
+         * cells are visited.  A sample in an empty cell reads 0 and adds
+         * nothing (the `continue` below), so leaving it out changes no
+         * bit; the rest keep their step index, position and order. */
+        size_t kr0[MARCH_RUNS], kr1[MARCH_RUNS];
+        int nruns = 1;
+        kr0[0] = 0;
+        kr1[0] = nsteps;
+        const march_skip *sk = na == 1 ? &mc->volumes[sc->active[0]].skip : NULL;
+        if (sk && sk->empty) {
+            float r0[MARCH_RUNS], r1[MARCH_RUNS];
+            int m = march_skip_live_runs(sk, o, d, a, b, r0, r1, MARCH_RUNS);
+            if (m >= 0) {
+                nruns = 0;
+                for (int r = 0; r < m; r++) {
+                    /* sample k's midpoint lies in [a + (k - 1 + u) ds, a + (k + u) ds] */
+                    float klo = floorf((r0[r] - a) / ds - u) - 1.0f;
+                    float khi = ceilf((r1[r] - a) / ds - u + 1.0f) + 2.0f;
+                    size_t k0 = klo > 0.0f ? (size_t)klo : 0;
+                    size_t k1 = khi < (float)nsteps ? (size_t)khi : nsteps;
+                    if (k1 <= k0)
+                        continue;
+                    if (nruns > 0 && k0 <= kr1[nruns - 1]) {
+                        if (k1 > kr1[nruns - 1])
+                            kr1[nruns - 1] = k1;
+                    } else {
+                        kr0[nruns] = k0;
+                        kr1[nruns] = k1;
+                        nruns++;
+                    }
+                }
+            }
+        }
         float len[MARCH_CHUNK];
-        for (size_t c0 = 0; c0 < nsteps; c0 += MARCH_CHUNK) {
-            size_t cn = nsteps - c0 < MARCH_CHUNK ? nsteps - c0 : MARCH_CHUNK;
+        for (int run = 0; run < nruns; run++)
+        for (size_t c0 = kr0[run]; c0 < kr1[run]; c0 += MARCH_CHUNK) {
+            size_t cn = kr1[run] - c0 < MARCH_CHUNK ? kr1[run] - c0 : MARCH_CHUNK;
             for (size_t i = 0; i < cn; i++) {
                 float kf = (float)(c0 + i);
                 float lo = a + (kf - 1.0f + u) * ds, hi = a + (kf + u) * ds;

@@ -134,3 +134,74 @@ void march_skip_release(march_skip *sk)
     free(sk->empty);
     memset(sk, 0, sizeof *sk);
 }
+
+int march_skip_live_runs(const march_skip *sk, vec3 o, vec3 d, float a, float b, float *r0,
+                         float *r1, int max)
+{
+    const float O[3] = {sk->origin.x, sk->origin.y, sk->origin.z};
+    const float I[3] = {sk->inv_cell.x, sk->inv_cell.y, sk->inv_cell.z};
+    const float D[3] = {d.x, d.y, d.z};
+    vec3 p = v3_madd(o, d, a);
+    const float P[3] = {p.x, p.y, p.z};
+    int idx[3], step[3];
+    float tnext[3], tdelta[3], cmin = INFINITY;
+    for (int ax = 0; ax < 3; ax++) {
+        if (!(I[ax] > 0.0f))
+            return -1; /* a flat box: no cells to walk */
+        float c = 1.0f / I[ax];
+        cmin = fminf(cmin, c);
+        int i = (int)floorf((P[ax] - O[ax]) * I[ax]);
+        i = i < 0 ? 0 : i >= sk->n[ax] ? sk->n[ax] - 1 : i;
+        idx[ax] = i;
+        if (D[ax] > 0.0f) {
+            step[ax] = 1;
+            tnext[ax] = a + (O[ax] + (float)(i + 1) * c - P[ax]) / D[ax];
+            tdelta[ax] = c / D[ax];
+        } else if (D[ax] < 0.0f) {
+            step[ax] = -1;
+            tnext[ax] = a + (O[ax] + (float)i * c - P[ax]) / D[ax];
+            tdelta[ax] = -c / D[ax];
+        } else {
+            step[ax] = 0;
+            tnext[ax] = INFINITY;
+            tdelta[ax] = INFINITY;
+        }
+    }
+    const float margin = 0.005f * cmin;
+    int count = 0, open = 0;
+    float t = a;
+    while (t < b) {
+        int ax = tnext[0] < tnext[1] ? (tnext[0] < tnext[2] ? 0 : 2) : (tnext[1] < tnext[2] ? 1 : 2);
+        float texit = tnext[ax] < b ? tnext[ax] : b;
+        int empty = sk->empty[SKIP_AT(sk, idx[0], idx[1], idx[2])];
+        if (!empty) {
+            if (!open) {
+                if (count == max)
+                    return -1;
+                r0[count] = t - margin;
+                open = 1;
+                count++;
+            }
+            r1[count - 1] = texit + margin;
+        } else {
+            open = 0;
+        }
+        t = texit > t ? texit : t; /* never backwards, whatever the rounding */
+        idx[ax] += step[ax];
+        tnext[ax] += tdelta[ax];
+        if (idx[ax] < 0 || idx[ax] >= sk->n[ax]) {
+            /* left the grid before b: only by rounding, as the grid covers
+             * the box; the rest is live */
+            if (t < b) {
+                if (!open) {
+                    if (count == max)
+                        return -1;
+                    r0[count++] = t - margin;
+                }
+                r1[count - 1] = b + margin;
+            }
+            break;
+        }
+    }
+    return count;
+}

@@ -42,6 +42,17 @@ struct march_cache;
 int march_skip_from_cache(march_skip *sk, const struct march_cache *c, aabb box);
 void march_skip_release(march_skip *sk);
 
+/* The live runs of the ray o + t d (|d| = 1), t in [a, b], through the
+ * grid: the parts that cross cells not flagged empty, found by walking the
+ * cells the ray crosses (Amanatides and Woo 1987), in increasing order,
+ * each grown by half a percent of the smallest cell side so that a sample
+ * outside every run lies well inside an empty cell (whose emptiness was
+ * proved for the cell grown by 1%).  Writes up to max runs to r0/r1 and
+ * returns their count, or -1 when there are more (then treat the whole
+ * segment as live).  sk->empty must be set. */
+int march_skip_live_runs(const march_skip *sk, vec3 o, vec3 d, float a, float b, float *r0,
+                         float *r1, int max);
+
 /* Whether the point (x, y, z), inside the box the grid was built over, lies
  * in an empty cell. */
 static inline int march_skip_empty(const march_skip *sk, float x, float y, float z)

@@ -17,7 +17,9 @@
  *   within 0.01 of the uncached render (measured 0.0054 on
  *   examples/default.json at 640x360, docs/rendering.md).
  * - Empty-space skipping from the cache is exact for the cache: images are
- *   bit-identical with skip on and off with the cache on.
+ *   bit-identical with skip on and off with the cache on, and the exact
+ *   integrator's view rays, which walk the empty-cell grid and step over
+ *   empty runs, read fewer densities with it.
  * - Uniform volumes are never cached: the analytic tests keep their exact
  *   box edges.
  * - The batch sampler (AVX2 when the CPU has it) gives the scalar
@@ -250,15 +252,25 @@ static void test_renders(wisp_context *ctx)
     wisp_image_destroy(i24);
     wisp_image_destroy(i96);
 
-    /* skipping from the cache: identical images, exact and pov37 */
+    /* skipping from the cache: identical images, exact and pov37; and with
+     * exact the view rays really step over empty runs (fewer density reads) */
     for (int integ = 0; integ < 2; integ++) {
         wisp_integrator in = integ ? WISP_INTEGRATOR_POV37 : WISP_INTEGRATOR_EXACT;
+        wisp_render_options opt;
+        wisp_render_options_default(&opt);
+        opt.integrator = in;
+        wisp_render_stats st_on, st_off;
+        wisp_image *a = NULL, *b = NULL;
         aut->march.skip = 1;
-        wisp_image *a = ru_render(ctx, aut, in);
+        CHECK_OK(ctx, wisp_render_with_stats(aut, &opt, NULL, NULL, &a, &st_on));
         aut->march.skip = 0;
-        wisp_image *b = ru_render(ctx, aut, in);
+        CHECK_OK(ctx, wisp_render_with_stats(aut, &opt, NULL, NULL, &b, &st_off));
         if (a && b)
             CHECK(identical(a, b));
+        printf("%s: density reads with skipping %llu, without %llu\n", integ ? "pov37" : "exact",
+               (unsigned long long)st_on.density_samples, (unsigned long long)st_off.density_samples);
+        if (!integ)
+            CHECK(st_on.density_samples < st_off.density_samples);
         wisp_image_destroy(a);
         wisp_image_destroy(b);
     }
