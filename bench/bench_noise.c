@@ -17,6 +17,9 @@
  *
  * Output: one JSON object on stdout (bench/bench.py reads it).
  * usage: bench_noise [runs] [points] [random|ray]
+ * wisp picks its kernels at run time (AVX-512 VBMI, AVX2, portable C);
+ * WISP_NOISE_SIMD=1 in the environment caps them at AVX2 and =0 forces the
+ * portable C, to measure what a CPU without the wider instructions gets.
  */
 #define _POSIX_C_SOURCE 199309L
 #include <math.h>

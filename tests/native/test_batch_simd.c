@@ -105,9 +105,18 @@ static const char *path_names[3] = {"base", "avx2", "avx512"};
 static void check_levels(noise_tables *t, int level, size_t n, const float *x, const float *y,
                          const float *z, float *a, float *b)
 {
-    const float oct = 5.5f, lac = 2.0f, gain = 0.5f;
-    for (int bi = 0; bi < 5; bi++) {
+    /* (octaves, lacunarity, gain): the defaults' fractional case, a
+     * lacunarity that is not a power of two (no exact shortcut for the
+     * frequencies), and counts of 10 and 13 octaves (more than 8 lanes). */
+    static const float params[4][3] = {
+        {5.5f, 2.0f, 0.5f}, {7.0f, 1.9f, 0.6f}, {9.5f, 2.0f, 0.5f}, {12.25f, 2.1f, 0.45f}};
+    for (int k = 0; k < 4 * 5; k++) {
+        const int ps = k / 5, bi = k % 5;
+        const float oct = params[ps][0], lac = params[ps][1], gain = params[ps][2];
         wisp_noise_basis B = (wisp_noise_basis)bi;
+        /* the Worley bases have no vector kernels: the defaults suffice */
+        if (ps > 0 && (B == WISP_NOISE_WORLEY_F1 || B == WISP_NOISE_WORLEY_F2F1))
+            continue;
         for (int form = 0; form < 3; form++) {
             for (int pass = 0; pass < 2; pass++) {
                 float *o = pass ? b : a;
@@ -120,8 +129,8 @@ static void check_levels(noise_tables *t, int level, size_t n, const float *x, c
                 }
             }
             char what[128];
-            snprintf(what, sizeof what, "%s form %d: %s vs base", basis_names[bi], form,
-                     path_names[level]);
+            snprintf(what, sizeof what, "%s form %d (%g oct, lac %g): %s vs base",
+                     basis_names[bi], form, oct, lac, path_names[level]);
             size_t bad = count_mismatch(what, n, x, y, z, a, b);
             CHECK(bad == 0);
         }
