@@ -15,7 +15,9 @@
  *
  * Determinism: every value depends only on the seed and the point.  The
  * single-point and batch forms call the same static inline kernels so they
- * perform the same float operations in the same order; contraction into FMA
+ * perform the same float operations in the same order; improved noise's
+ * intrinsics kernels (AVX2, AVX-512) spell out those same operations in that
+ * order, changing only how table entries are fetched.  Contraction into FMA
  * must stay off for that (GCC does not contract in ISO C mode, which the
  * build uses; clang honours the pragma below). */
 #include "noise.h"
@@ -576,7 +578,10 @@ float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_f
  * Both perform, per lane, the float operations of the single-point form in
  * the same order, with no contraction into FMA (ISO C mode; no FMA in the
  * targets), so every path gives the same bits (tests/native/
- * test_batch_simd.c checks it on both paths). */
+ * test_batch_simd.c checks it on every path).  Improved noise, the basis the
+ * cloud model uses, has hand-written kernels instead (below): pair gathers
+ * with AVX2; with AVX-512 VBMI no gathers at all, and whole fBm sums on
+ * registers in both. */
 
 #define NOISE_CHUNK 16
 
