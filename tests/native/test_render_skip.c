@@ -5,8 +5,9 @@
  *   (the model's max_density is 0 there), and skipping is really in use (a
  *   ray through the bounds skips samples).
  * - Images with skip on and off are bit-identical for exact and pov37, with
- *   shadow rays and with shadow tables, over a plane that receives the
- *   cloud's shadow: a skipped sample gets exactly the 0 the model would
+ *   shadow rays and with shadow tables, with the density cache (cells from
+ *   the cache) and without it (cells from the model's bound), over a plane
+ *   that receives the cloud's shadow: a skipped sample gets exactly the 0 the model would
  *   have returned, so identity (not a tolerance) is the right check.
  * - A uniform volume has no empty cell (its bound is its density over its
  *   bounds), so the analytic tests (test_render_beer, _scatter, _table) run
@@ -73,8 +74,12 @@ int main(void)
 
         const march_shadows modes[2] = {SHADOWS_RAYS, SHADOWS_TABLE};
         const wisp_integrator integ[2] = {WISP_INTEGRATOR_EXACT, WISP_INTEGRATOR_POV37};
+        /* with the density cache (auto, the default: cells from the cache)
+         * and without it (cells from the model's bound) */
+        for (int cache = 0; cache < 2; cache++)
         for (int i = 0; i < 2; i++)
             for (int m = 0; m < 2; m++) {
+                s->march.cache_res = cache ? -1 : 0;
                 wisp_image *on = render(ctx, s, 1, modes[m], integ[i]);
                 wisp_image *off = render(ctx, s, 0, modes[m], integ[i]);
                 if (on && off) {
@@ -85,8 +90,9 @@ int main(void)
                         same += memcmp(&p[k], &q[k], sizeof(float)) == 0;
                         sum += p[k];
                     }
-                    printf("%s, %s: %zu of %zu values identical with skip on/off, mean %.4f\n",
-                           i ? "pov37" : "exact", m ? "table" : "rays", same, n, sum / (double)n);
+                    printf("%s, %s, cache %s: %zu of %zu values identical with skip on/off, mean %.4f\n",
+                           i ? "pov37" : "exact", m ? "table" : "rays", cache ? "off" : "auto",
+                           same, n, sum / (double)n);
                     CHECK(same == n);
                     CHECK(sum / (double)n > 0.05); /* a real picture, not black */
                 }
