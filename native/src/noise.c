@@ -736,20 +736,29 @@ AVX2_INLINE int avx2_needs_wrap(__m256 x, __m256 y, __m256 z)
     return _mm256_movemask_ps(ok) != 0xff;
 }
 
-/* wrap_coord on each lane (the rare slow path). */
-__attribute__((target("avx2"), noinline)) static void avx2_wrap(__m256 *x, __m256 *y, __m256 *z)
+/* wrap_coord on each of n lanes (the rare slow path), out of line on
+ * plain floats.  The vectors go through unaligned stores and loads in the
+ * caller (AVX2_WRAP, AVX512_WRAP): a pointer to a vector local would ask the
+ * caller's frame for the vector's alignment, which AddressSanitizer's
+ * instrumented frames do not give a 512-bit vector (the aligned load in a
+ * pointer-taking version faulted under ASan). */
+__attribute__((noinline)) static void wrap_lanes(float *a, int n)
 {
-    float a[3][8];
-    _mm256_storeu_ps(a[0], *x);
-    _mm256_storeu_ps(a[1], *y);
-    _mm256_storeu_ps(a[2], *z);
-    for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 8; i++)
-            a[k][i] = wrap_coord(a[k][i]);
-    *x = _mm256_loadu_ps(a[0]);
-    *y = _mm256_loadu_ps(a[1]);
-    *z = _mm256_loadu_ps(a[2]);
+    for (int i = 0; i < n; i++)
+        a[i] = wrap_coord(a[i]);
 }
+
+#define AVX2_WRAP(x, y, z)                                                                  \
+    do {                                                                                    \
+        float wl_[24];                                                                      \
+        _mm256_storeu_ps(wl_, x);                                                           \
+        _mm256_storeu_ps(wl_ + 8, y);                                                       \
+        _mm256_storeu_ps(wl_ + 16, z);                                                      \
+        wrap_lanes(wl_, 24);                                                                \
+        x = _mm256_loadu_ps(wl_);                                                           \
+        y = _mm256_loadu_ps(wl_ + 8);                                                       \
+        z = _mm256_loadu_ps(wl_ + 16);                                                      \
+    } while (0)
 
 /* The chunk kernel on already wrapped lanes (chunk_basis). */
 __attribute__((target("avx2"))) static void improved_chunk_avx2(CHUNK_ARGS)
@@ -778,7 +787,7 @@ __attribute__((target("avx2"))) static float improved_fractal1_avx2(const noise_
     __m256 py = _mm256_mul_ps(_mm256_set1_ps(y), f);
     __m256 pz = _mm256_mul_ps(_mm256_set1_ps(z), f);
     if (avx2_needs_wrap(px, py, pz))
-        avx2_wrap(&px, &py, &pz);
+        AVX2_WRAP(px, py, pz);
     _mm256_storeu_ps(lv, avx2_improved(t, px, py, pz));
     float sum = 0.0f, amp = 1.0f;
     for (int i = 0; i < n; i++) {
@@ -825,7 +834,7 @@ __attribute__((target("avx2"))) static void improved_fractal_batch_avx2(
             __m256 px = _mm256_mul_ps(x0, fv), py = _mm256_mul_ps(y0, fv),
                    pz = _mm256_mul_ps(z0, fv);
             if (avx2_needs_wrap(px, py, pz))
-                avx2_wrap(&px, &py, &pz);
+                AVX2_WRAP(px, py, pz);
             __m256 v = avx2_improved(t, px, py, pz);
             if (absval)
                 v = _mm256_and_ps(v, absmask);
@@ -979,20 +988,18 @@ AVX512_INLINE int avx512_needs_wrap(__m512 x, __m512 y, __m512 z)
     return ok != 0xffff;
 }
 
-__attribute__((target(AVX512_TARGET), noinline)) static void avx512_wrap(__m512 *x, __m512 *y,
-                                                                         __m512 *z)
-{
-    float a[3][16];
-    _mm512_storeu_ps(a[0], *x);
-    _mm512_storeu_ps(a[1], *y);
-    _mm512_storeu_ps(a[2], *z);
-    for (int k = 0; k < 3; k++)
-        for (int i = 0; i < 16; i++)
-            a[k][i] = wrap_coord(a[k][i]);
-    *x = _mm512_loadu_ps(a[0]);
-    *y = _mm512_loadu_ps(a[1]);
-    *z = _mm512_loadu_ps(a[2]);
-}
+/* wrap_coord on each lane (see wrap_lanes for why it is a macro) */
+#define AVX512_WRAP(x, y, z)                                                                \
+    do {                                                                                    \
+        float wl_[48];                                                                      \
+        _mm512_storeu_ps(wl_, x);                                                           \
+        _mm512_storeu_ps(wl_ + 16, y);                                                      \
+        _mm512_storeu_ps(wl_ + 32, z);                                                      \
+        wrap_lanes(wl_, 48);                                                                \
+        x = _mm512_loadu_ps(wl_);                                                           \
+        y = _mm512_loadu_ps(wl_ + 16);                                                      \
+        z = _mm512_loadu_ps(wl_ + 32);                                                      \
+    } while (0)
 
 /* The same kernel on 8 lanes (AVX-512VL forms on ymm registers), for the
  * single point's octaves: a 512-bit operation costs this CPU family two
@@ -1156,7 +1163,7 @@ __attribute__((target(AVX512_TARGET))) static float improved_fractal1_avx512(
     __m512 py = _mm512_mul_ps(_mm512_set1_ps(y), f);
     __m512 pz = _mm512_mul_ps(_mm512_set1_ps(z), f);
     if (avx512_needs_wrap(px, py, pz))
-        avx512_wrap(&px, &py, &pz);
+        AVX512_WRAP(px, py, pz);
     perm512 p = avx512_perm(t);
     _mm512_storeu_ps(lv, avx512_improved(&p, px, py, pz));
     float sum = 0.0f, amp = 1.0f;
@@ -1191,7 +1198,7 @@ __attribute__((target(AVX512_TARGET))) static void improved_fractal_batch_avx512
             __m512 px = _mm512_mul_ps(x0, fv), py = _mm512_mul_ps(y0, fv),
                    pz = _mm512_mul_ps(z0, fv);
             if (avx512_needs_wrap(px, py, pz))
-                avx512_wrap(&px, &py, &pz);
+                AVX512_WRAP(px, py, pz);
             __m512 v = avx512_improved(&p, px, py, pz);
             if (absval)
                 v = _mm512_abs_ps(v);
