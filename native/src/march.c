@@ -629,59 +629,60 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u)
             }
         }
         float len[MARCH_CHUNK];
-        for (int run = 0; run < nruns; run++)
-        for (size_t c0 = kr0[run]; c0 < kr1[run]; c0 += MARCH_CHUNK) {
-            size_t cn = kr1[run] - c0 < MARCH_CHUNK ? kr1[run] - c0 : MARCH_CHUNK;
-            for (size_t i = 0; i < cn; i++) {
-                float kf = (float)(c0 + i);
-                float lo = a + (kf - 1.0f + u) * ds, hi = a + (kf + u) * ds;
-                lo = lo > a ? lo : a; /* fmaxf, fminf: finite here */
-                hi = hi < b ? hi : b;
-                len[i] = hi > lo ? hi - lo : 0.0f;
-                float t = 0.5f * (lo + hi);
-                sc->x[i] = o.x + d.x * t;
-                sc->y[i] = o.y + d.y * t;
-                sc->z[i] = o.z + d.z * t;
-            }
-            for (int ai = 0; ai < na; ai++)
-                march_density(mc, sc, &mc->volumes[sc->active[ai]], cn, sc->x, sc->y, sc->z,
-                              sc->dens + (size_t)ai * MARCH_CHUNK);
-            for (size_t i = 0; i < cn; i++) {
-                int nonzero = 0;
-                for (int ai = 0; ai < na; ai++) {
-                    sc->dact[ai] = sc->dens[(size_t)ai * MARCH_CHUNK + i];
-                    nonzero |= sc->dact[ai] > 0.0f;
+        for (int run = 0; run < nruns; run++) {
+            for (size_t c0 = kr0[run]; c0 < kr1[run]; c0 += MARCH_CHUNK) {
+                size_t cn = kr1[run] - c0 < MARCH_CHUNK ? kr1[run] - c0 : MARCH_CHUNK;
+                for (size_t i = 0; i < cn; i++) {
+                    float kf = (float)(c0 + i);
+                    float lo = a + (kf - 1.0f + u) * ds, hi = a + (kf + u) * ds;
+                    lo = lo > a ? lo : a; /* fmaxf, fminf: finite here */
+                    hi = hi < b ? hi : b;
+                    len[i] = hi > lo ? hi - lo : 0.0f;
+                    float t = 0.5f * (lo + hi);
+                    sc->x[i] = o.x + d.x * t;
+                    sc->y[i] = o.y + d.y * t;
+                    sc->z[i] = o.z + d.z * t;
                 }
-                if (!nonzero || len[i] <= 0.0f)
-                    continue; /* empty space inside the bounds: nothing to add */
-                vec3 st, S;
-                march_source(mc, sc, v3(sc->x[i], sc->y[i], sc->z[i]), d, sc->active, na, sc->dact,
-                             &st, &S);
-                float h = len[i];
-                if (st.x == st.y && st.y == st.z) {
-                    /* grey extinction (the usual case): one exp, not three;
-                     * the same function of the same input, so the same bits */
-                    float ai = absorb_integral(st.x, h), e = expf(-st.x * h);
-                    L = v3(L.x + T.x * S.x * ai, L.y + T.y * S.y * ai, L.z + T.z * S.z * ai);
-                    T = v3(T.x * e, T.y * e, T.z * e);
-                } else {
-                    L.x += T.x * S.x * absorb_integral(st.x, h);
-                    L.y += T.y * S.y * absorb_integral(st.y, h);
-                    L.z += T.z * S.z * absorb_integral(st.z, h);
-                    T = v3(T.x * expf(-st.x * h), T.y * expf(-st.y * h), T.z * expf(-st.z * h));
-                }
-                if (T.x < mc->termination && T.y < mc->termination && T.z < mc->termination) {
-                    /* Early termination: the rest of the ray is taken as the
-                     * same medium continuing without end, which adds
-                     * T S / sigma_t (the integral of T S exp(-sigma_t s) to
-                     * infinity) and hides what lies behind.  Exact for
-                     * optically thick homogeneous media; otherwise off by
-                     * less than `termination` times the larger of S/sigma_t
-                     * and the background. */
-                    L.x += st.x > 0.0f ? T.x * S.x / st.x : 0.0f;
-                    L.y += st.y > 0.0f ? T.y * S.y / st.y : 0.0f;
-                    L.z += st.z > 0.0f ? T.z * S.z / st.z : 0.0f;
-                    return L;
+                for (int ai = 0; ai < na; ai++)
+                    march_density(mc, sc, &mc->volumes[sc->active[ai]], cn, sc->x, sc->y, sc->z,
+                                  sc->dens + (size_t)ai * MARCH_CHUNK);
+                for (size_t i = 0; i < cn; i++) {
+                    int nonzero = 0;
+                    for (int ai = 0; ai < na; ai++) {
+                        sc->dact[ai] = sc->dens[(size_t)ai * MARCH_CHUNK + i];
+                        nonzero |= sc->dact[ai] > 0.0f;
+                    }
+                    if (!nonzero || len[i] <= 0.0f)
+                        continue; /* empty space inside the bounds: nothing to add */
+                    vec3 st, S;
+                    march_source(mc, sc, v3(sc->x[i], sc->y[i], sc->z[i]), d, sc->active, na,
+                                 sc->dact, &st, &S);
+                    float h = len[i];
+                    if (st.x == st.y && st.y == st.z) {
+                        /* grey extinction (the usual case): one exp, not three;
+                         * the same function of the same input, so the same bits */
+                        float ai = absorb_integral(st.x, h), e = expf(-st.x * h);
+                        L = v3(L.x + T.x * S.x * ai, L.y + T.y * S.y * ai, L.z + T.z * S.z * ai);
+                        T = v3(T.x * e, T.y * e, T.z * e);
+                    } else {
+                        L.x += T.x * S.x * absorb_integral(st.x, h);
+                        L.y += T.y * S.y * absorb_integral(st.y, h);
+                        L.z += T.z * S.z * absorb_integral(st.z, h);
+                        T = v3(T.x * expf(-st.x * h), T.y * expf(-st.y * h), T.z * expf(-st.z * h));
+                    }
+                    if (T.x < mc->termination && T.y < mc->termination && T.z < mc->termination) {
+                        /* Early termination: the rest of the ray is taken as the
+                         * same medium continuing without end, which adds
+                         * T S / sigma_t (the integral of T S exp(-sigma_t s) to
+                         * infinity) and hides what lies behind.  Exact for
+                         * optically thick homogeneous media; otherwise off by
+                         * less than `termination` times the larger of S/sigma_t
+                         * and the background. */
+                        L.x += st.x > 0.0f ? T.x * S.x / st.x : 0.0f;
+                        L.y += st.y > 0.0f ? T.y * S.y / st.y : 0.0f;
+                        L.z += st.z > 0.0f ? T.z * S.z / st.z : 0.0f;
+                        return L;
+                    }
                 }
             }
         }
