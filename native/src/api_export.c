@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "context.h"
+#include "grid.h"
 #include "pov_export.h"
 
 void wisp_pov_options_default(wisp_pov_options *opt)
@@ -11,7 +12,7 @@ void wisp_pov_options_default(wisp_pov_options *opt)
     if (!opt)
         return;
     memset(opt, 0, sizeof *opt);
-    opt->res = 64;
+    opt->res = GRID_DEFAULT_RES;
     opt->bits = 16;
     opt->time = 0.0;
     opt->frame = -1;

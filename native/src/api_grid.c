@@ -1,6 +1,7 @@
 /* api_grid.c: the API boundary for wisp_grid (a dense float grid, x fastest)
  * and its overflow- and limit-checked allocation (STYLE.md 9). */
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 
 #include "context.h"
@@ -105,4 +106,18 @@ size_t wisp_grid_byte_size(size_t nx, size_t ny, size_t nz)
     if (!wisp_mul3_size(nx, ny, nz, &n) || __builtin_mul_overflow(n, sizeof(float), &b))
         return 0;
     return b;
+}
+
+void grid_dims_for_res(const double bmin[3], const double bmax[3], int res, size_t n[3])
+{
+    double ext[3], longest = 0.0;
+    for (int a = 0; a < 3; a++) {
+        ext[a] = bmax[a] - bmin[a];
+        if (ext[a] > longest)
+            longest = ext[a];
+    }
+    for (int a = 0; a < 3; a++) {
+        double k = longest > 0.0 ? floor(res * ext[a] / longest + 0.5) : 1.0;
+        n[a] = k < 1.0 ? 1 : (size_t)k;
+    }
 }

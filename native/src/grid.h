@@ -31,6 +31,17 @@ wisp_status grid_alloc(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const
 wisp_status grid_check_size(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
                             size_t *bytes);
 
+/* Voxels along the longest side of a baked volume when nothing else is
+ * asked: the POV-Ray export's default (wisp_pov_options.res) and the pov37
+ * density cache's (march_cache.h), which must agree so that wisp and
+ * POV-Ray read the same voxels. */
+#define GRID_DEFAULT_RES 64
+
+/* The grid size for bounds bmin..bmax: res voxels along the longest side,
+ * the others in proportion, rounded to nearest (at least 1).  The export
+ * and the density cache both bake with it. */
+void grid_dims_for_res(const double bmin[3], const double bmax[3], int res, size_t n[3]);
+
 #ifdef __cplusplus
 }
 #endif

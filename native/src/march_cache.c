@@ -7,19 +7,8 @@
 
 #include "context.h"
 #include "density.h"
+#include "grid.h"
 
-/* The procedural bake's voxel counts: the rule of pov_export.c's plan, so a
- * cache at res R and `wisp export-pov --res R` bake the same voxels. */
-static void cache_dims(const aabb b, int res, size_t n[3])
-{
-    double ext[3] = {(double)b.max.x - b.min.x, (double)b.max.y - b.min.y,
-                     (double)b.max.z - b.min.z};
-    double longest = fmax(ext[0], fmax(ext[1], ext[2]));
-    for (int a = 0; a < 3; a++) {
-        double k = longest > 0.0 ? floor(res * ext[a] / longest + 0.5) : 1.0;
-        n[a] = k < 1.0 ? 1 : (size_t)k;
-    }
-}
 
 /* A grid volume is cached when the float sampler reads it as the model
  * does: trilinear, a box (a sphere cut is the model's own business), and
@@ -116,8 +105,12 @@ static bool poll_fn(void *user, double done)
 static wisp_status build_procedural(march_cache *c, const wisp_volume *v, int res, float t,
                                     wisp_progress_fn progress, void *user)
 {
+    /* the export's rule, so a cache at res R and `wisp export-pov --res R`
+     * bake the same voxels */
     size_t n[3];
-    cache_dims(v->bounds, res, n);
+    const double lo[3] = {v->bounds.min.x, v->bounds.min.y, v->bounds.min.z};
+    const double hi[3] = {v->bounds.max.x, v->bounds.max.y, v->bounds.max.z};
+    grid_dims_for_res(lo, hi, res, n);
     size_t total = node_count(n, 2);
     if (!total)
         return WISP_STATUS_OK;

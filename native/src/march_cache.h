@@ -37,11 +37,12 @@
 #include <stddef.h>
 
 #include "density.h"
+#include "grid.h"
 #include "vec.h"
 
 /* Auto resolution, pov37: the export's default (wisp_pov_options.res), so
  * that wisp and POV-Ray render the same data. */
-#define MARCH_CACHE_POV37_RES 64
+#define MARCH_CACHE_POV37_RES GRID_DEFAULT_RES
 /* Auto resolution, exact: voxels no larger than the view step; a step finer
  * than the longest side / MARCH_CACHE_MAX_AUTO asks for more detail than a
  * cache should hold, and the model is evaluated directly instead. */

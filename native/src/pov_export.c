@@ -196,19 +196,6 @@ static void safe_name(const char *name, size_t index, char *buf, size_t len)
 
 /* ---- plan -------------------------------------------------------------- */
 
-void pov_plan_dims(const double bmin[3], const double bmax[3], int res, size_t n[3])
-{
-    double ext[3], longest = 0.0;
-    for (int a = 0; a < 3; a++) {
-        ext[a] = bmax[a] - bmin[a];
-        if (ext[a] > longest)
-            longest = ext[a];
-    }
-    for (int a = 0; a < 3; a++) {
-        double k = longest > 0.0 ? floor(res * ext[a] / longest + 0.5) : 1.0;
-        n[a] = k < 1.0 ? 1 : (size_t)k;
-    }
-}
 
 typedef struct vol_out {
     char name[SCENE_NAME_MAX + 16]; /* file-safe, unique */
@@ -877,7 +864,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                 vo->interpolate = 1;
         } else {
             vo->interpolate = 1;
-            pov_plan_dims(pl->bmin, pl->bmax, opt->res, pl->n);
+            grid_dims_for_res(pl->bmin, pl->bmax, opt->res, pl->n);
             pl->pad = POV_EXPORT_PAD;
         }
         /* Too big for this machine is bad input (like a too-large --res to

@@ -22,10 +22,6 @@ typedef struct pov_volume_plan {
     double bmin[3], bmax[3]; /* wisp bounds (the container box) */
 } pov_volume_plan;
 
-/* Chooses the grid size for a volume of bounds bmin..bmax: res voxels along
- * the longest side, the others in proportion (at least 1). */
-void pov_plan_dims(const double bmin[3], const double bmax[3], int res, size_t n[3]);
-
 /* Writes the scene; see wisp_export_pov in wisp.h. */
 wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                              const wisp_pov_options *opt, wisp_progress_fn progress,

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "grid.h"
 #include "pov_export.h"
 #include "wisp/wisp.h"
 
@@ -75,7 +76,7 @@ int main(void)
     /* Grid size: res voxels along the longest side, the rest in proportion. */
     size_t n[3];
     const double lo[3] = {-1, -0.5, -0.25}, hi[3] = {1, 0.5, 0.25};
-    pov_plan_dims(lo, hi, 10, n);
+    grid_dims_for_res(lo, hi, 10, n);
     CHECK(n[0] == 10 && n[1] == 5 && n[2] == 3);
 
     wisp_scene *scene = NULL;
