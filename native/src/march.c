@@ -43,10 +43,6 @@
  * segment with more is marched whole. */
 #define MARCH_RUNS 64
 
-/* Clamp to [lo, hi] with NaN going to lo, as fminf(fmaxf(x, lo), hi);
- * written as compares because without -ffinite-math-only GCC calls libm's
- * fminf/fmaxf, a function call per coordinate in the hottest loop. */
-static inline float clamp_to(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
 
 static float clamp_coef(float x) { return isfinite(x) && x > 0.0f ? x : 0.0f; }
 static vec3 clamp_v(vec3 v) { return v3(clamp_coef(v.x), clamp_coef(v.y), clamp_coef(v.z)); }
@@ -277,9 +273,9 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
          * as single points, density.h, so packing changes nothing). */
         size_t k = 0;
         for (size_t i = 0; i < m; i++) {
-            float px = clamp_to(x[i0 + i], b.min.x, b.max.x);
-            float py = clamp_to(y[i0 + i], b.min.y, b.max.y);
-            float pz = clamp_to(z[i0 + i], b.min.z, b.max.z);
+            float px = clampf(x[i0 + i], b.min.x, b.max.x);
+            float py = clampf(y[i0 + i], b.min.y, b.max.y);
+            float pz = clampf(z[i0 + i], b.min.z, b.max.z);
             if (sk->empty && march_skip_empty(sk, px, py, pz)) {
                 out[i0 + i] = 0.0f;
                 continue;

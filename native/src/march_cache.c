@@ -170,7 +170,6 @@ wisp_status march_cache_build(march_cache *c, const wisp_volume *v, int res, flo
     return s;
 }
 
-static inline float clamp_to(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
 
 /* x > lo ? (x < hi ? x : hi) : lo, lane by lane (NaN fails both compares) */
 __attribute__((target("avx2"))) static inline __m256 clamp8(__m256 x, __m256 lo, __m256 hi)
@@ -263,9 +262,9 @@ void march_cache_sample_batch(const march_cache *c, aabb b, size_t n, const floa
 {
     size_t i = c->avx2 ? sample_avx2(c, b, n, x, y, z, out) : 0;
     for (; i < n; i++)
-        out[i] = march_cache_sample(c, clamp_to(x[i], b.min.x, b.max.x),
-                                    clamp_to(y[i], b.min.y, b.max.y),
-                                    clamp_to(z[i], b.min.z, b.max.z));
+        out[i] = march_cache_sample(c, clampf(x[i], b.min.x, b.max.x),
+                                    clampf(y[i], b.min.y, b.max.y),
+                                    clampf(z[i], b.min.z, b.max.z));
 }
 
 void march_cache_release(march_cache *c)

@@ -27,6 +27,10 @@ static inline vec3 v3_norm(vec3 a)
 }
 static inline vec3 v3_min(vec3 a, vec3 b) { return v3(fminf(a.x, b.x), fminf(a.y, b.y), fminf(a.z, b.z)); }
 static inline vec3 v3_max(vec3 a, vec3 b) { return v3(fmaxf(a.x, b.x), fmaxf(a.y, b.y), fmaxf(a.z, b.z)); }
+/* x clamped to [lo, hi], NaN to lo: fminf(fmaxf(x, lo), hi), written as
+ * compares because without -ffinite-math-only GCC calls libm for fminf and
+ * fmaxf, a function call per coordinate in the marcher's hottest loops. */
+static inline float clampf(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
 static inline float v3_get(vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline vec3 v3_from_d(const double d[3]) { return v3((float)d[0], (float)d[1], (float)d[2]); }
 
