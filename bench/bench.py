@@ -490,20 +490,31 @@ def sec_render(args, out):
                          "exact_table_speedup": ratio(r, "pov", "exact_t")}
 
 
-def sec_shadow(args, out):
-    out.append("## Shadow table vs shadow rays: examples/default.json\n")
+def march_variants(args, out, title, key, values):
+    """The set-up of a section comparing examples/default.json with one
+    march setting changed: its heading, then {value: output file} and
+    {value: render command} at the benchmark's size on 2 threads, or None
+    (with the reason written) when wisp or the scene is not there."""
+    out.append("## %s: examples/default.json\n" % title)
     why = wisp_ok(args, "render")
     if not why and not os.path.exists(args.scene):
         why = "examples/default.json does not exist yet"
     if why:
         out.append("not available (%s)\n" % why)
+        return None
+    sc = {v: variant(args.scene, "default_%s_%s.json" % (key, v), march={key: v}) for v in values}
+    f = {v: os.path.join(WORK, "%s_%s.pfm" % (key, v)) for v in sc}
+    cmds = {v: [args.wisp, "render", sc[v], "--width", str(args.width), "--height",
+                str(args.height), "--threads", "2", "--quiet", "-o", f[v]] for v in sc}
+    return f, cmds
+
+
+def sec_shadow(args, out):
+    got = march_variants(args, out, "Shadow table vs shadow rays", "shadows", ("table", "rays"))
+    if not got:
         return
+    f, cmds = got
     w, h = args.width, args.height
-    sc = {k: variant(args.scene, "default_shadows_%s.json" % k, march={"shadows": k})
-          for k in ("table", "rays")}
-    f = {k: os.path.join(WORK, "shadow_%s.pfm" % k) for k in sc}
-    cmds = {k: [args.wisp, "render", sc[k], "--width", str(w), "--height", str(h),
-                "--threads", "2", "--quiet", "-o", f[k]] for k in sc}
     try:
         run(cmds["table"])
     except Failed as e:
@@ -525,19 +536,12 @@ def sec_shadow(args, out):
 
 
 def sec_cache(args, out):
-    out.append("## Density cache vs the model at every sample: examples/default.json\n")
-    why = wisp_ok(args, "render")
-    if not why and not os.path.exists(args.scene):
-        why = "examples/default.json does not exist yet"
-    if why:
-        out.append("not available (%s)\n" % why)
+    got = march_variants(args, out, "Density cache vs the model at every sample", "cache",
+                         ("auto", "off"))
+    if not got:
         return
+    f, cmds = got
     w, h = args.width, args.height
-    sc = {k: variant(args.scene, "default_cache_%s.json" % k, march={"cache": k})
-          for k in ("auto", "off")}
-    f = {k: os.path.join(WORK, "cache_%s.pfm" % k) for k in sc}
-    cmds = {k: [args.wisp, "render", sc[k], "--width", str(w), "--height", str(h),
-                "--threads", "2", "--quiet", "-o", f[k]] for k in sc}
     try:
         r = timed(cmds, args.runs)
     except Failed as e:
