@@ -5,7 +5,9 @@
 #define WISP_TEST_CHECK_H
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static int check_passed, check_failed;
 
@@ -44,6 +46,46 @@ static int check_passed, check_failed;
                     wisp_status_string(check_s_), wisp_context_last_error(ctx));         \
         }                                                                                \
     } while (0)
+
+/* The whole of a file (NUL-terminated, *n its length), or NULL with *n 0;
+ * the caller frees it. */
+static inline unsigned char *check_slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    *n = 0;
+    if (!f)
+        return NULL;
+    fseek(f, 0, SEEK_END);
+    long len = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    unsigned char *b = len >= 0 ? malloc((size_t)len + 1) : NULL;
+    if (b) {
+        *n = fread(b, 1, (size_t)len, f);
+        b[*n] = 0;
+    }
+    fclose(f);
+    return b;
+}
+
+/* A small deterministic generator for test points (Marsaglia's xorshift32,
+ * not the library's): state {seed}, seed != 0. */
+typedef struct check_rng {
+    uint32_t s;
+} check_rng;
+
+static inline uint32_t check_rng_next(check_rng *r)
+{
+    r->s ^= r->s << 13;
+    r->s ^= r->s >> 17;
+    r->s ^= r->s << 5;
+    return r->s;
+}
+
+/* Uniform in [lo, hi), 24 random bits. */
+static inline float check_rng_range(check_rng *r, float lo, float hi)
+{
+    return lo + (hi - lo) * (float)(check_rng_next(r) >> 8) * (1.0f / 16777216.0f);
+}
 
 static inline int check_summary(void)
 {

@@ -26,19 +26,6 @@ static wisp_volume *gas(void)
     return v;
 }
 
-static unsigned char *slurp(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)len + 1);
-    *n = fread(b, 1, (size_t)len, f);
-    fclose(f);
-    return b;
-}
 
 typedef struct progress_log {
     pthread_t caller;
@@ -111,7 +98,7 @@ static void test_centres_and_threads(void)
     CHECK_OK(ctx, wisp_grid_write_df3(g1, p1, &o));
     CHECK_OK(ctx, wisp_grid_write_df3(g2, p2, &o));
     size_t n1 = 0, n2 = 0;
-    unsigned char *f1 = slurp(p1, &n1), *f2 = slurp(p2, &n2);
+    unsigned char *f1 = check_slurp(p1, &n1), *f2 = check_slurp(p2, &n2);
     CHECK(f1 && f2 && n1 == n2 && n1 == 6 + 2 * (nx + 4) * (ny + 4) * (nz + 4));
     if (f1 && f2 && n1 == n2)
         CHECK(memcmp(f1, f2, n1) == 0);

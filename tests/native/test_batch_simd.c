@@ -27,19 +27,8 @@
 
 #define N_POINTS 100000
 
-/* A small deterministic generator for test points (not the library's). */
-static uint32_t rng_state = 88172645u;
-static uint32_t rng_next(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return rng_state;
-}
-static float rng_range(float lo, float hi)
-{
-    return lo + (hi - lo) * (float)(rng_next() >> 8) * (1.0f / 16777216.0f);
-}
+/* Test points: check.h's generator, seeded per file. */
+static check_rng rng = {88172645u};
 
 /* One coordinate: mostly uniform in [-span, span], with awkward values mixed in. */
 static float awkward(float span)
@@ -49,19 +38,19 @@ static float awkward(float span)
         -0.5f, 1e-30f, -1e-30f, 16777215.0f, 16777216.0f, -16777217.0f, 3.3e7f, -1e12f, 1e30f,
         FLT_MAX, -FLT_MAX, INFINITY, -INFINITY, NAN,
     };
-    uint32_t r = rng_next() % 100;
+    uint32_t r = check_rng_next(&rng) % 100;
     if (r < 70)
-        return rng_range(-span, span);
+        return check_rng_range(&rng, -span, span);
     if (r < 80) /* exact integers */
-        return (float)((int)(rng_next() % 401) - 200);
+        return (float)((int)(check_rng_next(&rng) % 401) - 200);
     if (r < 88) { /* near the default bounds [-1, 1] */
-        float b = (rng_next() & 1) ? 1.0f : -1.0f;
-        int k = (int)(rng_next() % 3) - 1;
+        float b = (check_rng_next(&rng) & 1) ? 1.0f : -1.0f;
+        int k = (int)(check_rng_next(&rng) % 3) - 1;
         return k == 0 ? b : nextafterf(b, k > 0 ? INFINITY : -INFINITY);
     }
     if (r < 94) /* large but finite */
-        return rng_range(-1e8f, 1e8f);
-    return special[rng_next() % (sizeof special / sizeof special[0])];
+        return check_rng_range(&rng, -1e8f, 1e8f);
+    return special[check_rng_next(&rng) % (sizeof special / sizeof special[0])];
 }
 
 static void make_points(size_t n, float span, float *x, float *y, float *z)
@@ -194,7 +183,7 @@ static wisp_volume *make_volume(wisp_context *ctx, const char *model, wisp_bound
         enum { G = 9 };
         static float data[G * G * G];
         for (size_t i = 0; i < G * G * G; i++)
-            data[i] = rng_range(0.0f, 3.0f);
+            data[i] = check_rng_range(&rng, 0.0f, 3.0f);
         CHECK_OK(ctx, wisp_volume_set_grid(v, G, G, G, data));
     }
     CHECK_OK(ctx, wisp_volume_commit(v));
@@ -354,12 +343,12 @@ static int bench(void)
     /* Noise points: random in a 64-cell box; model points: random in the
      * bounds [-1, 1]^3. */
     for (size_t i = 0; i < NB; i++) {
-        x[i] = rng_range(-32.0f, 32.0f);
-        y[i] = rng_range(-32.0f, 32.0f);
-        z[i] = rng_range(-32.0f, 32.0f);
-        gx[i] = rng_range(-1.0f, 1.0f);
-        gy[i] = rng_range(-1.0f, 1.0f);
-        gz[i] = rng_range(-1.0f, 1.0f);
+        x[i] = check_rng_range(&rng, -32.0f, 32.0f);
+        y[i] = check_rng_range(&rng, -32.0f, 32.0f);
+        z[i] = check_rng_range(&rng, -32.0f, 32.0f);
+        gx[i] = check_rng_range(&rng, -1.0f, 1.0f);
+        gy[i] = check_rng_range(&rng, -1.0f, 1.0f);
+        gz[i] = check_rng_range(&rng, -1.0f, 1.0f);
     }
     noise_tables_init(&t, 0);
     const int best = t.simd;
@@ -403,7 +392,8 @@ static int bench(void)
             bench_job j = {model ? 4 : rows[r].kind, path > 0, &t, rows[r].basis, v};
             if (model && path == 0)
                 j.kind = 3;
-            rate[path] = model ? bench_rate(&j, NB, gx, gy, gz, out) : bench_rate(&j, NB, x, y, z, out);
+            rate[path] =
+                model ? bench_rate(&j, NB, gx, gy, gz, out) : bench_rate(&j, NB, x, y, z, out);
         }
         unsetenv("WISP_NOISE_SIMD");
         if (v)

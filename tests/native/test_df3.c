@@ -29,20 +29,6 @@ static const char *path_in(const char *name)
     return buf[k];
 }
 
-static unsigned char *slurp(const char *path, size_t *n)
-{
-    FILE *f = fopen(path, "rb");
-    *n = 0;
-    if (!f)
-        return NULL;
-    fseek(f, 0, SEEK_END);
-    long len = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    unsigned char *b = malloc((size_t)len + 1);
-    *n = fread(b, 1, (size_t)len, f);
-    fclose(f);
-    return b;
-}
 
 static void spit(const char *path, const unsigned char *b, size_t n)
 {
@@ -93,14 +79,14 @@ static void test_bytes(void)
     o.bits = 8;
     CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("b8.df3"), &o));
     size_t n;
-    unsigned char *b = slurp(path_in("b8.df3"), &n);
+    unsigned char *b = check_slurp(path_in("b8.df3"), &n);
     const unsigned char want8[] = {0, 2, 0, 3, 0, 1, 0, 255, 128, 64, 255, 0};
     CHECK(n == sizeof want8 && memcmp(b, want8, n) == 0);
     free(b);
     /* 16 bits, big-endian: 32767.5 -> 32768 = 0x8000, 16383.75 -> 16384 = 0x4000. */
     o.bits = 16;
     CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("b16.df3"), &o));
-    b = slurp(path_in("b16.df3"), &n);
+    b = check_slurp(path_in("b16.df3"), &n);
     const unsigned char want16[] = {0, 2, 0, 3, 0, 1, 0, 0, 0xff, 0xff, 0x80, 0x00,
                                     0x40, 0x00, 0xff, 0xff, 0, 0};
     CHECK(n == sizeof want16 && memcmp(b, want16, n) == 0);
@@ -109,7 +95,7 @@ static void test_bytes(void)
      * 0.25 (2^32 - 1) = 1073741823.75 -> 2^30 = 0x40000000. */
     o.bits = 32;
     CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("b32.df3"), &o));
-    b = slurp(path_in("b32.df3"), &n);
+    b = check_slurp(path_in("b32.df3"), &n);
     const unsigned char want32[] = {0, 2, 0, 3, 0, 1, 0, 0, 0, 0, 0xff, 0xff, 0xff, 0xff,
                                     0x80, 0, 0, 0, 0x40, 0, 0, 0, 0xff, 0xff, 0xff, 0xff,
                                     0, 0, 0, 0};
@@ -119,14 +105,14 @@ static void test_bytes(void)
     o.bits = 8;
     o.scale = 0.0;
     CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("max.df3"), &o));
-    b = slurp(path_in("max.df3"), &n);
+    b = check_slurp(path_in("max.df3"), &n);
     CHECK(n == 12 && b[7] == 128 && b[10] == 255 && b[8] == 64);
     free(b);
     /* Padding: zero voxels on every side, the data in the middle. */
     o.pad = 1;
     o.scale = 2.0;
     CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("pad.df3"), &o));
-    b = slurp(path_in("pad.df3"), &n);
+    b = check_slurp(path_in("pad.df3"), &n);
     CHECK(n == 6 + 4 * 5 * 3);
     CHECK(b[1] == 4 && b[3] == 5 && b[5] == 3);
     if (n == 66) {
@@ -226,7 +212,7 @@ static void test_bytes_awkward(void)
             o.pad = si == 1 ? 2 : 0;
             CHECK_OK(ctx, wisp_grid_write_df3(g, path_in("awk.df3"), &o));
             size_t n;
-            unsigned char *b = slurp(path_in("awk.df3"), &n);
+            unsigned char *b = check_slurp(path_in("awk.df3"), &n);
             const size_t sx = NX + 2 * (size_t)o.pad, sy = NY + 2 * (size_t)o.pad,
                          sz = NZ + 2 * (size_t)o.pad, bytes = (size_t)bits / 8;
             CHECK(n == 6 + sx * sy * sz * bytes);
@@ -282,7 +268,7 @@ static void test_round_trip(void)
         const char *p = path_in("rt.df3");
         CHECK_OK(ctx, wisp_grid_write_df3(g, p, &o));
         size_t n;
-        unsigned char *raw = slurp(p, &n);
+        unsigned char *raw = check_slurp(p, &n);
         CHECK(n == 6 + nx * ny * nz * (size_t)(bits[b] / 8));
         free(raw);
         wisp_grid *h = NULL;
@@ -368,7 +354,7 @@ static void test_spiral(void)
         return;
     }
     size_t n;
-    unsigned char *raw = slurp(p, &n);
+    unsigned char *raw = check_slurp(p, &n);
     CHECK(n == 6 + 50 * 50 * 5); /* 8-bit by the size rule */
     wisp_grid *g = NULL;
     CHECK_OK(ctx, wisp_grid_read_df3(ctx, p, &g));
@@ -436,13 +422,13 @@ static void test_failed_writes(void)
     CHECK(s == WISP_STATUS_IO);
     CHECK(strstr(wisp_context_last_error(ctx), "old.df3"));
     size_t n;
-    unsigned char *after = slurp(old, &n);
+    unsigned char *after = check_slurp(old, &n);
     CHECK(n == sizeof before && memcmp(after, before, n) == 0);
     free(after);
     CHECK(leftover_temporaries() == 0);
     /* Without the limit the same write succeeds and replaces it. */
     CHECK_OK(ctx, wisp_grid_write_df3(g, old, NULL));
-    after = slurp(old, &n);
+    after = check_slurp(old, &n);
     CHECK(n == 6 + 2 * 4096);
     free(after);
 

@@ -36,19 +36,8 @@ static const float golden_points[][3] = {
 };
 #define N_POINTS (sizeof golden_points / sizeof golden_points[0])
 
-/* A small deterministic generator for test points (not the library's). */
-static uint32_t rng_state = 2463534242u;
-static uint32_t rng_next(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return rng_state;
-}
-static float rng_range(float lo, float hi)
-{
-    return lo + (hi - lo) * (float)(rng_next() >> 8) * (1.0f / 16777216.0f);
-}
+/* Test points: check.h's generator, seeded per file. */
+static check_rng rng = {2463534242u};
 
 static wisp_noise *make(wisp_context *ctx, int basis, int fractal, uint32_t seed)
 {
@@ -127,7 +116,8 @@ static void check_golden(wisp_context *ctx)
             bad++;
             continue;
         }
-        int b = name_index(basis_names, N_BASES, bn), fr = name_index(fractal_names, N_FRACTALS, fn);
+        int b = name_index(basis_names, N_BASES, bn),
+            fr = name_index(fractal_names, N_FRACTALS, fn);
         if (b < 0 || fr < 0) {
             bad++;
             continue;
@@ -216,8 +206,9 @@ static void check_improved_stats(void)
     double sum = 0.0;
     float lo = 0.0f, hi = 0.0f;
     for (int i = 0; i < 1000000; i++) {
-        float v = noise_improved(&t, v3(rng_range(-500, 500), rng_range(-500, 500),
-                                        rng_range(-500, 500)));
+        float v = noise_improved(&t, v3(check_rng_range(&rng, -500, 500),
+                                        check_rng_range(&rng, -500, 500),
+                                        check_rng_range(&rng, -500, 500)));
         sum += v;
         lo = fminf(lo, v);
         hi = fmaxf(hi, v);
@@ -236,7 +227,8 @@ static void check_ranges(void)
     noise_tables_init(&t, 7);
     int ok85 = 1, okf1 = 1, okf2 = 1, okturb = 1, lip = 1;
     for (int i = 0; i < 100000; i++) {
-        vec3 p = v3(rng_range(-50, 50), rng_range(-50, 50), rng_range(-50, 50));
+        vec3 p = v3(check_rng_range(&rng, -50, 50), check_rng_range(&rng, -50, 50),
+                    check_rng_range(&rng, -50, 50));
         float v = noise_perlin1985(&t, p);
         ok85 &= v >= -1.0f && v <= 1.0f;
         float f1 = noise_worley_f1(&t, p);
@@ -245,8 +237,9 @@ static void check_ranges(void)
         okf1 &= f1 >= 0.0f && f1 <= sqrtf(3.0f);
         okf2 &= noise_worley_f2f1(&t, p) >= 0.0f;
         /* F1 is a distance function: 1-Lipschitz. */
-        vec3 q = v3(p.x + rng_range(-0.1f, 0.1f), p.y + rng_range(-0.1f, 0.1f),
-                    p.z + rng_range(-0.1f, 0.1f));
+        vec3 q =
+            v3(p.x + check_rng_range(&rng, -0.1f, 0.1f), p.y + check_rng_range(&rng, -0.1f, 0.1f),
+               p.z + check_rng_range(&rng, -0.1f, 0.1f));
         lip &= fabsf(noise_worley_f1(&t, q) - f1) <= v3_len(v3_sub(q, p)) + 1e-5f;
         for (int b = 0; b < N_BASES; b++)
             okturb &= noise_turbulence(&t, (wisp_noise_basis)b, p, 3.5f, 2.0f, 0.5f) >= 0.0f;
@@ -308,9 +301,12 @@ static void check_gradient_reference(void)
     noise_tables_init(&t, 4242);
     double worst02 = 0.0, worst85 = 0.0;
     for (int i = 0; i < 20000; i++) {
-        vec3 p = v3(rng_range(-300, 300), rng_range(-300, 300), rng_range(-300, 300));
-        worst02 = fmax(worst02, fabs(noise_improved(&t, p) - ref_gradient_noise(&t, 1, p.x, p.y, p.z)));
-        worst85 = fmax(worst85, fabs(noise_perlin1985(&t, p) - ref_gradient_noise(&t, 0, p.x, p.y, p.z)));
+        vec3 p = v3(check_rng_range(&rng, -300, 300), check_rng_range(&rng, -300, 300),
+                    check_rng_range(&rng, -300, 300));
+        worst02 =
+            fmax(worst02, fabs(noise_improved(&t, p) - ref_gradient_noise(&t, 1, p.x, p.y, p.z)));
+        worst85 =
+            fmax(worst85, fabs(noise_perlin1985(&t, p) - ref_gradient_noise(&t, 0, p.x, p.y, p.z)));
     }
     printf("gradient noise vs double reference: improved %.2g, 1985 %.2g\n", worst02, worst85);
     /* The float point is exact in double; only float arithmetic differs
@@ -368,7 +364,8 @@ static void check_worley_reference(void)
     int n = 100000, miss1 = 0, miss2 = 0;
     double worst = 0.0;
     for (int i = 0; i < n; i++) {
-        vec3 p = v3(rng_range(-40, 40), rng_range(-40, 40), rng_range(-40, 40));
+        vec3 p = v3(check_rng_range(&rng, -40, 40), check_rng_range(&rng, -40, 40),
+                    check_rng_range(&rng, -40, 40));
         double f[2];
         ref_worley(seed, p, f);
         double e1 = fabs(noise_worley_f1(&t, p) - f[0]);
@@ -394,18 +391,20 @@ static void check_lattice(void)
     noise_tables_init(&t, 2007);
     int exact = 1, periodic = 1;
     for (int i = 0; i < 20000; i++) {
-        int x = (int)(rng_next() % 400) - 200, y = (int)(rng_next() % 400) - 200,
-            z = (int)(rng_next() % 400) - 200;
+        int x = (int)(check_rng_next(&rng) % 400) - 200,
+            y = (int)(check_rng_next(&rng) % 400) - 200,
+            z = (int)(check_rng_next(&rng) % 400) - 200;
         int ix = ((x % 64) + 64) % 64, iy = ((y % 64) + 64) % 64, iz = ((z % 64) + 64) % 64;
         float want = t.lattice[ix + 64 * (iy + 64 * iz)];
         exact &= noise_lattice(&t, v3((float)x, (float)y, (float)z)) == want;
         /* Dyadic points k/256 in [-64, 64): p + 64 a is exact in float, so
          * the period must hold bit for bit. */
-        float px = (float)((int)(rng_next() % 32768) - 16384) / 256.0f;
-        float py = (float)((int)(rng_next() % 32768) - 16384) / 256.0f;
-        float pz = (float)((int)(rng_next() % 32768) - 16384) / 256.0f;
+        float px = (float)((int)(check_rng_next(&rng) % 32768) - 16384) / 256.0f;
+        float py = (float)((int)(check_rng_next(&rng) % 32768) - 16384) / 256.0f;
+        float pz = (float)((int)(check_rng_next(&rng) % 32768) - 16384) / 256.0f;
         float v = noise_lattice(&t, v3(px, py, pz));
-        int a = (int)(rng_next() % 7) - 3, b = (int)(rng_next() % 7) - 3, c = (int)(rng_next() % 7) - 3;
+        int a = (int)(check_rng_next(&rng) % 7) - 3, b = (int)(check_rng_next(&rng) % 7) - 3,
+            c = (int)(check_rng_next(&rng) % 7) - 3;
         periodic &= noise_lattice(&t, v3(px + 64.0f * a, py + 64.0f * b, pz + 64.0f * c)) == v;
     }
     CHECK(exact);
@@ -448,9 +447,9 @@ static void check_batch(wisp_context *ctx)
     if (!(x && y && z && out))
         goto done;
     for (int i = 0; i < N; i++) {
-        x[i] = rng_range(-100, 100);
-        y[i] = rng_range(-100, 100);
-        z[i] = rng_range(-100, 100);
+        x[i] = check_rng_range(&rng, -100, 100);
+        y[i] = check_rng_range(&rng, -100, 100);
+        z[i] = check_rng_range(&rng, -100, 100);
     }
     /* A few awkward inputs too: huge, infinite, NaN, negative zero. */
     x[0] = 3.0e9f;
@@ -489,7 +488,8 @@ static void check_seeds(wisp_context *ctx)
         wisp_noise *c = make(ctx, b, WISP_FRACTAL_NONE, 2);
         int differ = 0, same = 1;
         for (int i = 0; i < 1000; i++) {
-            float px = rng_range(-10, 10), py = rng_range(-10, 10), pz = rng_range(-10, 10);
+            float px = check_rng_range(&rng, -10, 10), py = check_rng_range(&rng, -10, 10),
+                  pz = check_rng_range(&rng, -10, 10);
             float va = wisp_noise_eval(a, px, py, pz);
             same &= va == wisp_noise_eval(a2, px, py, pz);
             differ += va != wisp_noise_eval(c, px, py, pz);
@@ -560,7 +560,8 @@ static void check_bad_desc(wisp_context *ctx)
             n = NULL;
             CHECK_OK(ctx, wisp_noise_create(ctx, &d, &n));
             for (int i = 0; i < 50; i++)
-                finite &= isfinite(wisp_noise_eval(n, rng_range(-9, 9), rng_range(-9, 9), 0.5f));
+                finite &= isfinite(wisp_noise_eval(n, check_rng_range(&rng, -9, 9),
+                                                   check_rng_range(&rng, -9, 9), 0.5f));
             wisp_noise_destroy(n);
         }
     CHECK(finite);
@@ -587,9 +588,9 @@ static void bench(wisp_context *ctx, int n_points)
     if (!(x && y && z && out && cx && cy && cz))
         goto done;
     for (int i = 0; i < n_points; i++) {
-        x[i] = rng_range(-100, 100);
-        y[i] = rng_range(-100, 100);
-        z[i] = rng_range(-100, 100);
+        x[i] = check_rng_range(&rng, -100, 100);
+        y[i] = check_rng_range(&rng, -100, 100);
+        z[i] = check_rng_range(&rng, -100, 100);
     }
     memset(out, 0, (size_t)n_points * sizeof *out); /* fault the pages in before timing */
     struct { int basis, fractal; float octaves; const char *name; } cases[] = {
@@ -628,7 +629,8 @@ static void bench(wisp_context *ctx, int n_points)
         double t3 = now_s();
         wisp_noise_eval_batch(n, (size_t)n_points, cx, cy, cz, out);
         double t4 = now_s();
-        printf("bench: %-26s random: single %6.1f M/s, batch %6.1f M/s; along a ray: batch %6.1f M/s\n",
+        printf("bench: %-26s random: single %6.1f M/s, batch %6.1f M/s; along a ray: batch %6.1f "
+               "M/s\n",
                cases[c].name, n_points / (t1 - t0) * 1e-6, n_points / (t2 - t1) * 1e-6,
                n_points / (t4 - t3) * 1e-6);
         wisp_noise_destroy(n);

@@ -71,12 +71,7 @@ static int identical(const wisp_image *a, const wisp_image *b)
     return memcmp(wisp_image_pixels_const(a), wisp_image_pixels_const(b), n * sizeof(float)) == 0;
 }
 
-static uint32_t rng = 12345;
-static float urand(void)
-{
-    rng = rng * 1664525u + 1013904223u;
-    return (float)(rng >> 8) / 16777216.0f;
-}
+static check_rng rng = {12345u};
 
 /* Batch against scalar, bit for bit, at points in and around box. */
 static void check_batch(march_cache *c, aabb box, const char *what)
@@ -90,9 +85,9 @@ static void check_batch(march_cache *c, aabb box, const char *what)
     float *y = x + N, *z = y + N, *out = z + N;
     vec3 lo = box.min, hi = box.max, ext = v3_sub(hi, lo);
     for (int i = 0; i < N; i++) {
-        x[i] = lo.x + ext.x * (1.2f * urand() - 0.1f);
-        y[i] = lo.y + ext.y * (1.2f * urand() - 0.1f);
-        z[i] = lo.z + ext.z * (1.2f * urand() - 0.1f);
+        x[i] = lo.x + ext.x * (1.2f * check_rng_range(&rng, 0.0f, 1.0f) - 0.1f);
+        y[i] = lo.y + ext.y * (1.2f * check_rng_range(&rng, 0.0f, 1.0f) - 0.1f);
+        z[i] = lo.z + ext.z * (1.2f * check_rng_range(&rng, 0.0f, 1.0f) - 0.1f);
     }
     x[5] = NAN;
     y[17] = NAN;
@@ -125,7 +120,7 @@ static void test_grid(wisp_context *ctx)
     float data[NX * NY * NZ];
     float mx = 0;
     for (int i = 0; i < NX * NY * NZ; i++) {
-        data[i] = urand() * 3.0f;
+        data[i] = check_rng_range(&rng, 0.0f, 1.0f) * 3.0f;
         mx = data[i] > mx ? data[i] : mx;
     }
     wisp_volume *v = NULL;
@@ -143,9 +138,9 @@ static void test_grid(wisp_context *ctx)
     CHECK(c.node != NULL && c.n[0] == NX + 1 && c.n[1] == NY + 1 && c.n[2] == NZ + 1);
     double worst = 0;
     for (int k = 0; k < 20000 && c.node; k++) {
-        float x = (float)(lo[0] + (hi[0] - lo[0]) * urand());
-        float y = (float)(lo[1] + (hi[1] - lo[1]) * urand());
-        float z = (float)(lo[2] + (hi[2] - lo[2]) * urand());
+        float x = (float)(lo[0] + (hi[0] - lo[0]) * check_rng_range(&rng, 0.0f, 1.0f));
+        float y = (float)(lo[1] + (hi[1] - lo[1]) * check_rng_range(&rng, 0.0f, 1.0f));
+        float z = (float)(lo[2] + (hi[2] - lo[2]) * check_rng_range(&rng, 0.0f, 1.0f));
         double d = fabs((double)march_cache_sample(&c, x, y, z) -
                         v->model->density(v, v3(x, y, z), 0.0f));
         worst = d > worst ? d : worst;
