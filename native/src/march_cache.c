@@ -84,7 +84,6 @@ static wisp_status build_grid(march_cache *c, const wisp_volume *v)
     c->n[1] = (int)ny;
     c->n[2] = (int)nz;
     c->half_open = 1;
-    c->voxels = N[0] * N[1] * N[2];
     set_frame(c, v->bounds.min, v->bounds, N);
     return WISP_STATUS_OK;
 }
@@ -140,7 +139,6 @@ static wisp_status build_procedural(march_cache *c, const wisp_volume *v, int re
     c->n[1] = (int)ny;
     c->n[2] = (int)(n[2] + 2);
     c->half_open = 0;
-    c->voxels = voxels;
     /* node m sits at min + (m - 1/2) h */
     vec3 h = v3_sub(v->bounds.max, v->bounds.min);
     h = v3(h.x / (float)n[0], h.y / (float)n[1], h.z / (float)n[2]);

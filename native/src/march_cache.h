@@ -57,7 +57,6 @@ typedef struct march_cache {
     vec3 origin;     /* world position of node (0, 0, 0) */
     vec3 inv_h;      /* nodes per metre on each axis */
     int half_open;   /* grid volumes: 0 where u < 0 or u >= n - 1 on an axis */
-    size_t voxels;   /* voxels baked (procedural) or copied (grid) */
     int avx2;        /* march_cache_sample_batch may use its AVX2 path (the CPU has
                       * it and WISP_NOISE_SIMD is not 0) */
 } march_cache;
