@@ -1,5 +1,5 @@
-# libwisp: one source file per concept (ARCHITECTURE.md); the glob keeps the
-# list in one place as files are added.
+# libwisp: one source file per concept, one folder per layer (src/*/README.md,
+# docs/architecture.md).  Each folder's globs keep its list in one place.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 find_package(PNG REQUIRED)
@@ -16,7 +16,6 @@ set(WISP_OPENEXR_INCLUDE_DIRS "${OPENEXR_INCLUDE_DIRS}" CACHE INTERNAL "OpenEXR 
 
 configure_file(include/wisp/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/wisp/version.h @ONLY)
 
-file(GLOB WISP_C_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 set(WISP_CXX_SOURCES)
 set(WISP_HAVE_OPENVDB 0)
 # OpenVDB block (owner: io_vdb.cpp).  Order: an OpenVDB CMake config package;
@@ -61,44 +60,71 @@ if(WISP_WITH_OPENVDB)
       message(STATUS "wisp: OpenVDB headers found but not Boost's (install libboost-dev): building without OpenVDB")
     endif()
   endif()
-  if(OpenVDB_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/io_vdb.cpp)
+  if(OpenVDB_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_vdb.cpp)
     set(WISP_HAVE_OPENVDB 1)
   endif()
 endif()
 message(STATUS "wisp: OpenVDB support: ${WISP_HAVE_OPENVDB}")
 
-# One object library, two archives of it: shared (the ABI) and static.
-add_library(wisp_objects OBJECT ${WISP_C_SOURCES})
-set_target_properties(wisp_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
-  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_compile_definitions(wisp_objects PRIVATE WISP_BUILDING_LIBRARY)
-target_compile_options(wisp_objects PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wshadow -Wstrict-prototypes>)
-target_include_directories(wisp_objects PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${OPENEXR_INCLUDE_DIRS})
-target_link_libraries(wisp_objects PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY})
+# The layers, lowest first, each with its rank.  A layer's sources see only
+# its own folder and the folders of lower rank, so an upward #include (or one
+# across layers of the same rank) fails to compile.  Tests and fuzz targets,
+# which may read any private header, get every folder
+# (WISP_PRIVATE_INCLUDE_DIRS).
+set(WISP_LAYERS base:0 noise:1 phase:1 shape:1 io:1 density:2 scene:3 march:4 render:5 api:6)
+set(WISP_PRIVATE_INCLUDE_DIRS)
+foreach(entry ${WISP_LAYERS})
+  string(REPLACE ":" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(APPEND WISP_PRIVATE_INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name})
+endforeach()
+set(WISP_PRIVATE_INCLUDE_DIRS "${WISP_PRIVATE_INCLUDE_DIRS}" CACHE INTERNAL "every layer folder of native/src")
+set(WISP_LAYER_OBJECTS)
+foreach(entry ${WISP_LAYERS})
+  string(REPLACE ":" ";" pair ${entry})
+  list(GET pair 0 name)
+  list(GET pair 1 rank)
+  set(dirs ${CMAKE_CURRENT_SOURCE_DIR}/src/${name})
+  foreach(other ${WISP_LAYERS})
+    string(REPLACE ":" ";" opair ${other})
+    list(GET opair 0 oname)
+    list(GET opair 1 orank)
+    if(orank LESS rank)
+      list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/src/${oname})
+    endif()
+  endforeach()
+  file(GLOB layer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.c)
+  add_library(wisp_${name} OBJECT ${layer_sources})
+  set_target_properties(wisp_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON
+    C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_compile_definitions(wisp_${name} PRIVATE WISP_BUILDING_LIBRARY)
+  target_compile_options(wisp_${name} PRIVATE $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wshadow -Wstrict-prototypes>)
+  target_include_directories(wisp_${name} PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include ${dirs} ${OPENEXR_INCLUDE_DIRS})
+  target_link_libraries(wisp_${name} PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${MATH_LIBRARY})
+  list(APPEND WISP_LAYER_OBJECTS $<TARGET_OBJECTS:wisp_${name}>)
+endforeach()
 
 # The OpenVDB module (vdb_module.h), beside libwisp.so in the build tree and
 # when installed, where vdb_loader.c looks for it first.
 if(WISP_HAVE_OPENVDB)
-  add_library(wisp_vdb MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/io_vdb.cpp)
+  add_library(wisp_vdb MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_vdb.cpp)
   set_target_properties(wisp_vdb PROPERTIES PREFIX "lib" OUTPUT_NAME wisp_vdb
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   target_include_directories(wisp_vdb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
-    ${CMAKE_CURRENT_BINARY_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+    ${CMAKE_CURRENT_BINARY_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src/io ${CMAKE_CURRENT_SOURCE_DIR}/src/base)
   target_compile_definitions(wisp_vdb PRIVATE WISP_BUILDING_LIBRARY)
   target_link_libraries(wisp_vdb PRIVATE OpenVDB::openvdb)
   # nothing of libwisp may be linked in: it all comes through the host table
   target_link_options(wisp_vdb PRIVATE -Wl,--no-undefined)
-  target_compile_definitions(wisp_objects PRIVATE
+  target_compile_definitions(wisp_io PRIVATE
     WISP_VDB_MODULE_BUILD_PATH="$<TARGET_FILE:wisp_vdb>")
-  add_dependencies(wisp_objects wisp_vdb)
+  add_dependencies(wisp_io wisp_vdb)
   install(TARGETS wisp_vdb LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()
 
-add_library(wisp SHARED $<TARGET_OBJECTS:wisp_objects>)
+add_library(wisp SHARED ${WISP_LAYER_OBJECTS})
 add_library(wisp::wisp ALIAS wisp)
 set_target_properties(wisp PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(wisp PUBLIC
@@ -109,7 +135,7 @@ target_link_libraries(wisp PRIVATE PkgConfig::CJSON PNG::PNG OpenMP::OpenMP_C ${
   ${MATH_LIBRARY} ${CMAKE_DL_LIBS})
 target_link_options(wisp PRIVATE -Wl,--no-undefined)
 
-add_library(wisp_static STATIC $<TARGET_OBJECTS:wisp_objects>)
+add_library(wisp_static STATIC ${WISP_LAYER_OBJECTS})
 set_target_properties(wisp_static PROPERTIES OUTPUT_NAME wisp)
 target_include_directories(wisp_static PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -6,7 +6,7 @@ foreach(src ${WISP_NATIVE_TESTS})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   # Tests may include private headers to check internals against the API.
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/native/src ${CMAKE_CURRENT_SOURCE_DIR}/native
+  target_include_directories(${name} PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR}/native
     ${WISP_OPENEXR_INCLUDE_DIRS})
   target_link_libraries(${name} PRIVATE wisp_static m)
   target_compile_definitions(${name} PRIVATE

@@ -7,3 +7,6 @@ set_tests_properties(abi.symbols PROPERTIES LABELS unit)
 add_test(NAME abi.install
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/consumer)
 set_tests_properties(abi.install PROPERTIES LABELS unit)
+add_test(NAME abi.layers
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(abi.layers PROPERTIES LABELS unit)

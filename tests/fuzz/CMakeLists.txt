@@ -41,7 +41,7 @@ set(fuzz_extra_vdb ${CMAKE_CURRENT_SOURCE_DIR}/seeds/vdb)
 foreach(t ${WISP_FUZZ_TARGETS})
   add_executable(fuzz_replay_${t} fuzz_${t}.c fuzz_replay.c)
   target_compile_options(fuzz_replay_${t} PRIVATE -Wall -Wextra)
-  target_include_directories(fuzz_replay_${t} PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
+  target_include_directories(fuzz_replay_${t} PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS})
   target_link_libraries(fuzz_replay_${t} PRIVATE wisp_static m)
   add_test(NAME fuzz.replay.${t}
     COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${t} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${t}
@@ -57,7 +57,7 @@ target_link_libraries(fuzz_scene_words PRIVATE wisp_static m)
 add_test(NAME fuzz.dict
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/gen_scene_dict.py --check
           ${CMAKE_CURRENT_SOURCE_DIR}/scene.dict $<TARGET_FILE:fuzz_scene_words>
-          ${PROJECT_SOURCE_DIR}/native/src/scene_json.c)
+          ${PROJECT_SOURCE_DIR}/native/src/scene/scene_json.c)
 set_tests_properties(fuzz.dict PROPERTIES LABELS "unit;replay" TIMEOUT 60)
 
 # The seed corpora of pfm, png and vdb (fuzz_make_seeds.c says how).
@@ -78,7 +78,7 @@ if(WISP_FUZZ)
 
   # The library again, instrumented for coverage.  Its .vdb calls go to the
   # module named by WISP_VDB_MODULE (wisp_fuzz_vdb below, for fuzz_vdb).
-  file(GLOB fuzz_lib_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/src/*.c)
+  file(GLOB fuzz_lib_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/src/*/*.c)
   add_library(wisp_fuzz_lib STATIC ${fuzz_lib_sources})
   target_compile_options(wisp_fuzz_lib PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags}
     -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt)
@@ -94,7 +94,7 @@ if(WISP_FUZZ)
     PUBLIC WISP_STATIC CLOUD_CELLS=4 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8)
   target_include_directories(wisp_fuzz_lib
     PUBLIC ${PROJECT_SOURCE_DIR}/native/include ${PROJECT_BINARY_DIR}/native/include
-    PRIVATE ${PROJECT_SOURCE_DIR}/native/src ${WISP_OPENEXR_INCLUDE_DIRS})
+    PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS} ${WISP_OPENEXR_INCLUDE_DIRS})
   target_link_libraries(wisp_fuzz_lib PUBLIC PkgConfig::FUZZ_CJSON PNG::PNG OpenMP::OpenMP_C
     ${WISP_OPENEXRCORE_LIBRARY} m)
 
@@ -113,14 +113,14 @@ if(WISP_FUZZ)
     if(NOT FUZZ_IMATH_LIBRARY)
       set(FUZZ_IMATH_LIBRARY "")
     endif()
-    add_library(wisp_fuzz_vdb MODULE ${PROJECT_SOURCE_DIR}/native/src/io_vdb.cpp)
+    add_library(wisp_fuzz_vdb MODULE ${PROJECT_SOURCE_DIR}/native/src/io/io_vdb.cpp)
     set_target_properties(wisp_fuzz_vdb PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     target_compile_options(wisp_fuzz_vdb PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags}
       -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/sanitize_ignore.txt)
     target_link_options(wisp_fuzz_vdb PRIVATE -fsanitize=address,undefined)
     target_compile_definitions(wisp_fuzz_vdb PRIVATE WISP_BUILDING_LIBRARY)
     target_include_directories(wisp_fuzz_vdb PRIVATE ${PROJECT_SOURCE_DIR}/native/include
-      ${PROJECT_BINARY_DIR}/native/include ${PROJECT_SOURCE_DIR}/native/src ${FUZZ_OPENVDB_INCLUDE_DIR})
+      ${PROJECT_BINARY_DIR}/native/include ${WISP_PRIVATE_INCLUDE_DIRS} ${FUZZ_OPENVDB_INCLUDE_DIR})
     target_link_libraries(wisp_fuzz_vdb PRIVATE ${FUZZ_OPENVDB_LIBRARY} ${FUZZ_TBB_LIBRARY} ${FUZZ_IMATH_LIBRARY})
   endif()
 
@@ -128,7 +128,7 @@ if(WISP_FUZZ)
     add_executable(fuzz_${t} fuzz_${t}.c ${fuzz_more_${t}})
     target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${fuzz_flags} -Wall -Wextra)
     target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer ${fuzz_flags})
-    target_include_directories(fuzz_${t} PRIVATE ${PROJECT_SOURCE_DIR}/native/src)
+    target_include_directories(fuzz_${t} PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS})
     target_link_libraries(fuzz_${t} PRIVATE wisp_fuzz_lib)
     target_compile_definitions(fuzz_${t} PRIVATE FUZZ_SCENE_DICT="${CMAKE_CURRENT_SOURCE_DIR}/scene.dict")
     if(t STREQUAL vdb)
