@@ -42,7 +42,11 @@ def cache_dir(scene):
             d = bpy.path.abspath("//wisp_cache")
         else:
             d = os.path.join(bpy.app.tempdir or tempfile.gettempdir(), "wisp_cache")
-    os.makedirs(d, exist_ok=True)
+    try:
+        os.makedirs(d, exist_ok=True)
+    except OSError as e:
+        raise RuntimeError("the cache folder %s cannot be used: %s (set another in the "
+                           "wisp panel's cache folder)" % (d, e.strerror or e)) from None
     return d
 
 
@@ -164,7 +168,11 @@ def request(ob, props=None, scene=None):
         ob.wisp.bake_error = str(e)
         return str(e)
     job["gen"] = gen
-    job["path"] = os.path.join(cache_dir(scene), "%s%06d.vdb" % (_prefix(ob), gen))
+    try:
+        job["path"] = os.path.join(cache_dir(scene), "%s%06d.vdb" % (_prefix(ob), gen))
+    except RuntimeError as e:
+        ob.wisp.bake_error = str(e)
+        return str(e)
     if bpy.app.background if synchronous is None else synchronous:
         try:
             secs = bake_to_file(job, job["path"])
@@ -178,6 +186,15 @@ def request(ob, props=None, scene=None):
     _wake.set()
     _ensure_worker()
     return ""
+
+
+def forget_all():
+    """Drops every pending job and marks every running one stale, so that
+    no result reaches an object (the file is being closed)."""
+    with _lock:
+        _pending.clear()
+        for name in _latest:
+            _latest[name] += 1  # counting on keeps every file name new
 
 
 def wait_idle(timeout=10.0):

@@ -70,8 +70,32 @@ def on_render_end(*_args):
     bake.synchronous = None
 
 
-_RENDER_HANDLERS = (("render_init", on_render_init), ("render_complete", on_render_end),
-                    ("render_cancel", on_render_end))
+@persistent
+def on_load_pre(*_args):
+    """A bake still running belongs to the file being closed: its result is
+    dropped, never shown on the next file's object of the same name."""
+    bake.forget_all()
+
+
+@persistent
+def on_undo(*_args):
+    """Undo and redo restore each Volume's filepath with the settings, but
+    the preview file it names may have been replaced since (and a bake of
+    the undone settings may still be running): every live preview is baked
+    again from the restored settings, superseding what runs."""
+    for ob in bpy.data.objects:
+        p = getattr(ob, "wisp", None)
+        if p is None or not p.enabled or ob.type != "VOLUME" or p.use_sequence:
+            continue
+        try:
+            bake.request(ob)
+        except Exception as e:  # a handler must never raise into Blender
+            print("wisp: re-baking %s after undo failed: %s" % (ob.name, e))
+
+
+_NAMED_HANDLERS = (("render_init", on_render_init), ("render_complete", on_render_end),
+                    ("render_cancel", on_render_end), ("load_pre", on_load_pre),
+                    ("undo_post", on_undo), ("redo_post", on_undo))
 
 
 @persistent
@@ -106,7 +130,7 @@ def register():
         bpy.app.handlers.load_post.append(on_load)
     if on_depsgraph_update not in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.append(on_depsgraph_update)
-    for name, fn in _RENDER_HANDLERS:
+    for name, fn in _NAMED_HANDLERS:
         hl = getattr(bpy.app.handlers, name)
         if fn not in hl:
             hl.append(fn)
@@ -119,7 +143,7 @@ def unregister():
         bpy.app.handlers.load_post.remove(on_load)
     if on_depsgraph_update in bpy.app.handlers.depsgraph_update_post:
         bpy.app.handlers.depsgraph_update_post.remove(on_depsgraph_update)
-    for name, fn in _RENDER_HANDLERS:
+    for name, fn in _NAMED_HANDLERS:
         hl = getattr(bpy.app.handlers, name)
         if fn in hl:
             hl.remove(fn)
