@@ -51,9 +51,8 @@ def test_truncated_png(tmp, good_png):
 
 
 def test_truncated_png_one_line_message(tmp, good_png):
-    # BUG (io_png.c, h4): libpng's default error handler also prints
-    # "libpng error: Read Error" on stderr; wisp's message should be the
-    # only line.
+    # libpng's default error handler would also print "libpng error: Read
+    # Error" on stderr; wisp's message is the only line.
     r = compare(tmp, "trunc.png", png(64, 64, b"\0" * (64 * 193))[:80], good_png)
     lines = [l for l in r.err.splitlines() if l.strip()]
     assert len(lines) == 1, r
@@ -104,12 +103,11 @@ def test_garbage_vdb(tmp):
 
 @pytest.mark.parametrize("fraction", [0.005, 0.05, 0.15, 0.5, 0.95])
 def test_truncated_vdb(tmp, good_vdb, fraction):
-    # BUG (io_vdb.cpp, h7): OpenVDB trusts the lengths inside the file; a
-    # truncated .vdb makes openvdb::math::Transform::read build a string of
-    # a garbage length (gigabytes of memset, seconds to minutes, or the OOM
-    # killer) before failing with a message thousands of characters long.
-    # wisp should refuse a truncated file (e.g. check each GridDescriptor's
-    # end position against the file size) before OpenVDB reads it.
+    # OpenVDB trusts the lengths inside the file: on a truncated .vdb,
+    # openvdb::math::Transform::read would build a string of a garbage
+    # length (gigabytes of memset, or the OOM killer) before failing with a
+    # message thousands of characters long.  wisp refuses a truncated file
+    # before OpenVDB reads it, quickly and in one line.
     data = good_vdb.read_bytes()
     (tmp / "t.vdb").write_bytes(data[:max(8, int(len(data) * fraction))])
     try:

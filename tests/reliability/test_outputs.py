@@ -66,10 +66,9 @@ def test_bad_input_leaves_old_file(tmp, kind):
 def test_write_failing_midway_leaves_old_file(tmp, kind):
     # RLIMIT_FSIZE of 600 bytes: every write beyond it fails with EFBIG (the
     # signal is ignored), as a full disk would fail it half-way.  The old
-    # files stay and the temporary is removed.
-    # BUG (io_vdb.cpp, h7) for vdb: openvdb::io::File writes through its own
-    # stream whose errors nobody checks, so a truncated 600-byte .vdb
-    # replaces the old file and the bake exits 0.
+    # files stay and the temporary is removed.  For .vdb this holds because
+    # the writer serialises into memory and hands the bytes to atomic_file
+    # (openvdb::io::File's own stream would hide the error).
     scene, out, files = prepare(tmp, kind)
     r = run(command(kind, scene, out), fsize=600, timeout=60)
     assert r.rc == 1, r
