@@ -106,7 +106,7 @@ def test_df3_equals_wisp_bake_and_reopens_in_the_grid_model():
     df3 = os.path.join(work, "e_gas.df3")
     n = [int(v) for v in re.search(r"baked at (\d+)x(\d+)x(\d+) voxel", text).groups()]
     scale = float(re.search(r"value 1 stands for density ([0-9.e+-]+)", text).group(1))
-    # The same bake through `wisp bake` (h2/h3's path) gives the same bytes.
+    # The same bake through `wisp bake` (the command line's path) gives the same bytes.
     baked = os.path.join(work, "bake.df3")
     wisp("bake", os.path.join(work, "e.json"), "--res", "%d,%d,%d" % tuple(n), "--pad", "2",
          "--bits", "16", "-o", baked, "--quiet")
