@@ -231,7 +231,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                            (double)(int8_t)rd_byte(&r));
         int left = (int)(rd_byte(&r) % 4);
         wisp_grid *g = NULL;
-        wisp_status b = wisp_bake(v, 5, 4, 3, 0.0, cancel_after, &left, &g);
+        wisp_status b = wisp_bake(v, 4, 3, 2, 0.0, cancel_after, &left, &g);
         FUZZ_ASSERT_MESSAGE(ctx, b);
         FUZZ_ASSERT(b == WISP_STATUS_OK || b == WISP_STATUS_CANCELLED);
         FUZZ_ASSERT((b == WISP_STATUS_OK) == (g != NULL));
