@@ -17,7 +17,7 @@
 #    renderer fed hostile input has.  abi.install is left out: it builds an
 #    uninstrumented consumer against the installed (instrumented) library,
 #    which ASan refuses to start ("ASan runtime does not come first").
-#    Then the hostile-input tests of tests/reliability (json, df3, cli) run
+#    Then the hostile-input tests of tests/reliability (json, df3, cli, every_key) run
 #    against the ASan-built command, so every refusal is checked for memory
 #    errors too (WISP_SANITIZED tells them not to set an address-space limit).
 # 2. TSan (clang + LLVM libomp, build-tsan, -DWISP_TSAN=ON): the native tests
@@ -94,7 +94,7 @@ asan_cli() {
 }
 asan_reliability() {
   env "${asan_env[@]}" \
-    ctest --test-dir "$asan_dir" -R '^reliability\.(json|df3|cli)$' --output-on-failure -j "$jobs" \
+    ctest --test-dir "$asan_dir" -R '^reliability\.(json|df3|cli|every_key)$' --output-on-failure -j "$jobs" \
       --timeout 600 --output-log "$asan_dir/sanitize-reliability.log"
 }
 
@@ -144,7 +144,7 @@ if [ "$what" = all ] || [ "$what" = asan ]; then
   if step "asan: configure ($asan_dir)" asan_configure && step "asan: build" asan_build; then
     step "asan: ctest -L unit under ASan+UBSan+LSan" asan_test
     step "asan: ctest -L cli under ASan+UBSan+LSan" asan_cli
-    step "asan: hostile inputs (reliability json, df3, cli) against the ASan build" asan_reliability
+    step "asan: hostile inputs (reliability json, df3, cli, every_key) against the ASan build" asan_reliability
   fi
 fi
 if [ "$what" = all ] || [ "$what" = tsan ]; then
