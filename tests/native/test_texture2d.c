@@ -1,5 +1,6 @@
 /* test_texture2d.c: the checker against its closed form, Gardner's clouds
- * for determinism, colour range, seed effect and monotone coverage. */
+ * for determinism, colour range, seed effect and monotone coverage; the
+ * Peachey form's covered fraction against its coverage. */
 #include <string.h>
 
 #include "check.h"
@@ -174,9 +175,66 @@ static void check_gardner(void)
     CHECK(isfinite(o[0]));
 }
 
+/* The Peachey form over a wide sky (s, t in [-40, 40] at frequency 1: 80
+ * periods of the first term, 200^2 points), for few and many terms and two
+ * seeds.  Its covered fraction, the share of the sky that is more cloud than
+ * sky (cloud fraction c > 1/2, where the field exceeds its measured quantile
+ * Q(1 - coverage)), is within 0.03 of coverage over 0.1-0.9 (measured worst
+ * 0.0039).  The mean of c carries the soft edge's asymmetry too: within 0.05
+ * (measured worst 0.038, at coverage 0.9, where the edge reaches into the
+ * field's skewed low end). */
+static void check_peachey_coverage(void)
+{
+    wisp_gardner_desc d;
+    wisp_gardner_desc_default(&d);
+    d.form = WISP_GARDNER_PEACHEY;
+    d.frequency = 1.0f;
+    const int terms[] = {3, 5, 8, 12};
+    const uint32_t seeds[] = {5, 77};
+    double worst = 0.0, worst_mean = 0.0;
+    for (int a = 0; a < 4; a++)
+        for (int b = 0; b < 2; b++)
+            for (int c = 1; c <= 9; c++) {
+                d.terms = terms[a];
+                d.seed = seeds[b];
+                d.coverage = c / 10.0f;
+                double sum = 0.0, covered = 0.0;
+                for (int i = 0; i < 200; i++)
+                    for (int j = 0; j < 200; j++) {
+                        float o[3];
+                        wisp_texture_gardner(&d, (i + 0.5f) * 0.4f - 40.0f, (j + 0.5f) * 0.4f - 40.0f, o);
+                        double f = (o[0] - d.sky[0]) / (d.cloud[0] - d.sky[0]);
+                        sum += f;
+                        covered += f > 0.5;
+                    }
+                worst = fmax(worst, fabs(covered / 40000.0 - d.coverage));
+                worst_mean = fmax(worst_mean, fabs(sum / 40000.0 - d.coverage));
+                CHECK_NEAR(covered / 40000.0, d.coverage, 0.03);
+                CHECK_NEAR(sum / 40000.0, d.coverage, 0.05);
+            }
+    printf("peachey: covered fraction within %.4f of coverage, mean cloud fraction within %.4f\n",
+           worst, worst_mean);
+    /* Not periodic: moved by the periodic form's period 2/f, or by the first
+     * term's 1/f, the pattern differs at most points of a half-covered sky. */
+    d.coverage = 0.5f;
+    d.terms = 7;
+    int moved2 = 0, moved1 = 0;
+    for (int i = 0; i < 400; i++) {
+        float s = (i % 20) * 0.37f, t = (i / 20) * 0.41f, a[3], b[3], e[3];
+        wisp_texture_gardner(&d, s, t, a);
+        wisp_texture_gardner(&d, s + 2.0f, t, b);
+        wisp_texture_gardner(&d, s + 1.0f, t, e);
+        moved2 += fabsf(a[0] - b[0]) > 0.02f;
+        moved1 += fabsf(a[0] - e[0]) > 0.02f;
+    }
+    printf("peachey: %d and %d of 400 points differ when moved by 2/f and 1/f\n", moved2, moved1);
+    CHECK(moved2 > 200 && moved1 > 200);
+}
+
 int main(void)
 {
     check_checker();
     check_gardner();
+    check_peachey_coverage();
     return check_summary();
 }

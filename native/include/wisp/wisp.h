@@ -157,7 +157,17 @@ WISP_API void wisp_texture_checker(float s, float t, float n, const float c1[3],
 
 /* Figure 2.2: Gardner's (1985) sine-sum cloud texture as Peachey presents it
  * in Texturing and Modeling ch. 2.  seed shifts the phases, coverage in [0, 1]
- * sets how much sky is cloud.  Colour blends sky into cloud. */
+ * sets how much sky is cloud.  Colour blends sky into cloud.  Two forms:
+ * WISP_GARDNER_PERIODIC, a product of two sums of sines at doubling
+ * frequencies (exactly periodic, period 2 / frequency), and
+ * WISP_GARDNER_PEACHEY, Peachey's cloud-plane shader: a sum of per-term
+ * products, amplitude 0.707 a term, irregular frequency ratios and different
+ * x and y frequencies, so the pattern never repeats. */
+typedef enum wisp_gardner_form {
+    WISP_GARDNER_PERIODIC = 0,
+    WISP_GARDNER_PEACHEY = 1
+} wisp_gardner_form;
+
 typedef struct wisp_gardner_desc {
     uint32_t seed;
     int terms;          /* sine terms per axis, 1..16 (default 7) */
@@ -166,11 +176,13 @@ typedef struct wisp_gardner_desc {
     float sharpness;    /* 0..1 edge sharpness (default 0.4) */
     float sky[3];       /* default 0.32 0.52 0.86 */
     float cloud[3];     /* default 1 1 1 */
+    int form;           /* wisp_gardner_form (default WISP_GARDNER_PERIODIC) */
 } wisp_gardner_desc;
 
 WISP_API void wisp_gardner_desc_default(wisp_gardner_desc *desc);
-/* The colour at (s, t) (any real values; the pattern has period 2 / frequency
- * in s and t, so the default tiles the unit square seamlessly) into
+/* The colour at (s, t) (any real values; the periodic form has period
+ * 2 / frequency in s and t, so the default tiles the unit square seamlessly;
+ * the Peachey form has no period) into
  * rgb_out[3]: sky + c (cloud - sky) with cloud fraction c in [0, 1].  The
  * mean of c over the sky is close to coverage (within about 0.05).  Fields
  * out of range are clamped; desc NULL means the defaults.  Thread-safe. */

@@ -90,7 +90,7 @@ class NoiseDesc_t(Structure):
 class GardnerDesc_t(Structure):
     _fields_ = [("seed", c_uint32), ("terms", c_int), ("frequency", c_float),
                 ("coverage", c_float), ("sharpness", c_float), ("sky", c_float * 3),
-                ("cloud", c_float * 3)]
+                ("cloud", c_float * 3), ("form", c_int)]
 
 
 class ParamInfo_t(Structure):

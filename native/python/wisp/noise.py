@@ -76,7 +76,7 @@ def checker(s, t, n, c1, c2):
 def gardner(s, t, **fields):
     """Figure 2.2 Gardner sine-sum cloud colour at (s, t); keyword fields
     override wisp_gardner_desc_default() (seed, terms, frequency, coverage,
-    sharpness, sky, cloud)."""
+    sharpness, sky, cloud, form: 0 periodic, 1 Peachey's untiled form)."""
     lib = _lib.lib()
     d = _lib.GardnerDesc_t()
     lib.wisp_gardner_desc_default(ctypes.byref(d))

@@ -177,8 +177,9 @@ static wisp_status read_camera(const json_reader *r, const cJSON *cam, wisp_scen
 static wisp_status read_sky(const json_reader *r, const cJSON *sky, const char *path, scene_background *b)
 {
     static const char *const keys[] = {"texture", "seed", "coverage", "sharpness", "frequency",
-                                       "terms", "sky", "cloud", "scale"};
+                                       "terms", "sky", "cloud", "scale", "form"};
     static const char *const textures[] = {"gardner"};
+    static const char *const forms[] = {"periodic", "peachey"};
     wisp_gardner_desc *g = &b->sky;
     int tex = 0;
     double seed = g->seed;
@@ -186,6 +187,8 @@ static wisp_status read_sky(const json_reader *r, const cJSON *sky, const char *
     wisp_status st = jr_check_object(r, sky, path, keys, COUNT(keys));
     if (!st)
         st = jr_enum(r, sky, path, "texture", textures, COUNT(textures), &tex);
+    if (!st)
+        st = jr_enum(r, sky, path, "form", forms, COUNT(forms), &g->form);
     if (!st && jr_get(sky, "seed")) {
         char p[JR_PATH_MAX];
         jr_path_key(p, path, "seed");
