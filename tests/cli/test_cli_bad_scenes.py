@@ -51,6 +51,12 @@ EXPECT = {
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
     "sky_form.json": 'background.sky.form: unknown value "tiled"',
+    "gas_falloff.json": "volumes[0].params.falloff: 2 is above the maximum 1",
+    "gas_veins.json": "volumes[0].params.veins: 0.5 is not a whole number",
+    "gas_base_width.json": "volumes[0].params.base_width: 0 is below the minimum 0.05",
+    "gas_turbulence_scale.json": "volumes[0].params.turbulence_scale: -1 is below the minimum 0",
+    "gas_rise_start.json": "volumes[0].params.rise_start: 1 is above the maximum 0.95",
+    "gas_rise_noise.json": "volumes[0].params.rise_noise: 2 is above the maximum 1",
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

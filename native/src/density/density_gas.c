@@ -26,7 +26,19 @@
  *                                                 at the top (Ebert's steam_slab
  *                                                 ramp towards the top)
  * and 0 outside the bounds.  edge_falloff = 0 or rise_dissipation = 0 turn
- * those factors off. */
+ * those factors off.
+ *
+ * Ebert's own steam (steam_slab1, ch. 7) is reached by the parameters
+ * appended to the table, whose defaults keep the form above:
+ *   falloff 1: the falloff is from the column's vertical axis instead of the
+ *       box's faces (gas_column_falloff), the column widening from
+ *       base_width of its top radius at the bottom;
+ *   veins 1: directionless veins, g *= (1 + sin(5 pi g0)) / 2;
+ *   turbulence_scale: Ebert's density_max inside the power,
+ *       density (turbulence_scale g)^power;
+ *   rise_start, rise_noise: the dissipation begins at rise_start of the
+ *       height, and the height it reads is moved by rise_noise (2 g0 - 1).
+ * docs/models.md gives the formulas and the differences from Ebert. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -50,12 +62,19 @@ enum {
     GP_RISE_DISSIPATION,
     GP_RISE_SPEED,
     GP_SWIRL,
+    GP_FALLOFF,
+    GP_BASE_WIDTH,
+    GP_VEINS,
+    GP_TURBULENCE_SCALE,
+    GP_RISE_START,
+    GP_RISE_NOISE,
     GP_COUNT
 };
 
 static const wisp_param_info gas_params[GP_COUNT] = {
     [GP_DENSITY] = {"density", WISP_PARAM_FLOAT, 8.0, 0.0, 1e6, "1/m",
-                    "overall density scale: the densest gas has this density"},
+                    "overall density scale: the densest gas has this density (times "
+                    "turbulence_scale^power when turbulence_scale > 1)"},
     [GP_SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",
                  "noise seed: each seed gives a different, reproducible gas"},
     [GP_BASIS] = {"basis", WISP_PARAM_INT, 2.0, 0.0, 4.0, "",
@@ -88,6 +107,23 @@ static const wisp_param_info gas_params[GP_COUNT] = {
                        "speed at which the gas pattern rises with time"},
     [GP_SWIRL] = {"swirl", WISP_PARAM_FLOAT, 0.2, -100.0, 100.0, "rad/s",
                   "rate at which the gas pattern turns about the vertical axis with time"},
+    [GP_FALLOFF] = {"falloff", WISP_PARAM_INT, 0.0, 0.0, 1.0, "",
+                    "edge falloff from: 0 the nearest face of the bounds (a box), 1 the column's "
+                    "vertical axis (Ebert's steam_slab1: squared radial distance)"},
+    [GP_BASE_WIDTH] = {"base_width", WISP_PARAM_FLOAT, 1.0, 0.05, 1.0, "",
+                       "falloff 1: the column's radius at the bottom of the bounds as a fraction "
+                       "of its radius at the top (1: a straight column)"},
+    [GP_VEINS] = {"veins", WISP_PARAM_INT, 0.0, 0.0, 1.0, "",
+                  "0 directed veins (a sine along x, on when vein_amplitude > 0), 1 Ebert's "
+                  "directionless veins (1 + sin(5 pi T))/2"},
+    [GP_TURBULENCE_SCALE] = {"turbulence_scale", WISP_PARAM_FLOAT, 1.0, 0.0, 10.0, "",
+                             "Ebert's density_max, inside the power: density (scale T)^power"},
+    [GP_RISE_START] = {"rise_start", WISP_PARAM_FLOAT, 0.0, 0.0, 0.95, "",
+                       "fraction of the bounds' height above the bottom at which rise "
+                       "dissipation begins"},
+    [GP_RISE_NOISE] = {"rise_noise", WISP_PARAM_FLOAT, 0.0, 0.0, 1.0, "",
+                       "how far, as a fraction of the bounds' height, the turbulence moves the "
+                       "rise dissipation up and down (0: a level ramp)"},
 };
 
 typedef struct gas_state {
@@ -96,6 +132,7 @@ typedef struct gas_state {
     float amplitude; /* A: sum of the octave amplitudes */
     vec3 centre;
     float z0, inv_height;
+    float column_radius; /* falloff 1: the column's radius at the top */
 } gas_state;
 
 static wisp_status gas_commit(wisp_volume *v, char *err, size_t errlen)
@@ -111,6 +148,7 @@ static wisp_status gas_commit(wisp_volume *v, char *err, size_t errlen)
     s->centre = v3_scale(v3_add(v->bounds.min, v->bounds.max), 0.5f);
     s->z0 = v->bounds.min.z;
     s->inv_height = 1.0f / (v->bounds.max.z - v->bounds.min.z);
+    s->column_radius = shape_bounds_column_radius(v->bounds_shape, v->bounds);
     v->state = s;
     return WISP_STATUS_OK;
 }
@@ -142,24 +180,69 @@ static inline int gas_prepare(const wisp_volume *v, const gas_state *s, vec3 p, 
 
 /* The per-point part after the turbulence (the transcendental functions:
  * sinf, powf, expf stay scalar so both paths give the same bits). */
+/* falloff 1, Ebert's steam_slab1: the squared horizontal distance from the
+ * column's axis over the squared radius at height h, R(h) = R_top (w + (1 -
+ * w) h) (w = base_width), offset by the turbulence, u = r^2 / R(h)^2 +
+ * edge_noise (g - 1/2); full density for u <= u0 = (1 - k)^2, k =
+ * min(1, edge_falloff / R_top) (Ebert's u0 is 1/4), falling by a smoothstep
+ * to 0 at u = 1.  As the column widens its density thins by (R(0) / R(h))^2,
+ * so the steam spreads over the wider section instead of growing with it.
+ * The ends of the column (its top and bottom in the bounds) fall off as the
+ * box falloff does, 1 - exp(-(e / edge_falloff)^2). */
+static inline float gas_column_falloff(const wisp_volume *v, const gas_state *s, vec3 p, float h,
+                                       float falloff, float edge_noise, float g0)
+{
+    const float hc = h < 0.0f ? 0.0f : h > 1.0f ? 1.0f : h;
+    const float w = density_param(v, GP_BASE_WIDTH);
+    const float widen = w + (1.0f - w) * hc;
+    const float radius = s->column_radius * widen;
+    float u = shape_bounds_axis_distance2(v->bounds, p) / (radius * radius);
+    u += edge_noise * (g0 - 0.5f);
+    float k = falloff / s->column_radius;
+    k = k > 1.0f ? 1.0f : k;
+    const float u0 = (1.0f - k) * (1.0f - k);
+    float f = 1.0f - density_smoothstep(u0, 1.0f, u);
+    float e = shape_bounds_cap_distance(v->bounds_shape, v->bounds, p);
+    e *= 1.0f + edge_noise * (2.0f * g0 - 1.0f);
+    const float c = e / falloff;
+    const float spread = w / widen; /* the section grows as widen^2 */
+    return f * spread * spread * (1.0f - expf(-c * c));
+}
+
 static inline float gas_finish(const wisp_volume *v, const gas_state *s, vec3 p, float qx, float turb)
 {
     float g = fminf(1.0f, 2.0f * turb / s->amplitude);
     const float g0 = g;
-    const float vein_amp = density_param(v, GP_VEIN_AMPLITUDE);
-    if (vein_amp > 0.0f)
-        g *= 0.5f + 0.5f * sinf(density_param(v, GP_VEIN_FREQUENCY) * (qx + vein_amp * g));
+    if ((int)density_param(v, GP_VEINS) == 1) {
+        g *= 0.5f + 0.5f * sinf(15.70796327f * g0); /* 5 pi */
+    } else {
+        const float vein_amp = density_param(v, GP_VEIN_AMPLITUDE);
+        if (vein_amp > 0.0f)
+            g *= 0.5f + 0.5f * sinf(density_param(v, GP_VEIN_FREQUENCY) * (qx + vein_amp * g));
+    }
+    const float scale = density_param(v, GP_TURBULENCE_SCALE);
+    if (scale != 1.0f)
+        g *= scale;
     float d = powf(g, density_param(v, GP_POWER));
     const float falloff = density_param(v, GP_EDGE_FALLOFF);
-    if (falloff > 0.0f) {
+    const float edge_noise = density_param(v, GP_EDGE_NOISE);
+    float h = (p.z - s->z0) * s->inv_height;
+    if (falloff > 0.0f && (int)density_param(v, GP_FALLOFF) == 1) {
+        d *= gas_column_falloff(v, s, p, h, falloff, edge_noise, g0);
+    } else if (falloff > 0.0f) {
         float e = shape_bounds_edge_distance(v->bounds_shape, v->bounds, p);
-        e *= 1.0f + density_param(v, GP_EDGE_NOISE) * (2.0f * g0 - 1.0f);
+        e *= 1.0f + edge_noise * (2.0f * g0 - 1.0f);
         float u = e / falloff;
         d *= 1.0f - expf(-u * u);
     }
     const float rise = density_param(v, GP_RISE_DISSIPATION);
     if (rise > 0.0f) {
-        float h = (p.z - s->z0) * s->inv_height;
+        const float rise_noise = density_param(v, GP_RISE_NOISE);
+        const float rise_start = density_param(v, GP_RISE_START);
+        if (rise_noise > 0.0f)
+            h += rise_noise * (2.0f * g0 - 1.0f);
+        if (rise_start > 0.0f)
+            h = (h - rise_start) / (1.0f - rise_start);
         h = h < 0.0f ? 0.0f : h > 1.0f ? 1.0f : h;
         d *= 1.0f - rise * (expf(h) - 1.0f) * (float)(1.0 / (2.718281828459045 - 1.0));
     }
@@ -221,7 +304,10 @@ static float gas_max(const wisp_volume *v, aabb box, float t)
     if (box.max.x < b.min.x || box.min.x > b.max.x || box.max.y < b.min.y ||
         box.min.y > b.max.y || box.max.z < b.min.z || box.min.z > b.max.z)
         return 0.0f;
-    return density_param(v, GP_DENSITY); /* every factor is at most 1 */
+    /* every factor but the scaled turbulence is at most 1 */
+    const float scale = density_param(v, GP_TURBULENCE_SCALE);
+    const float top = scale > 1.0f ? powf(scale, density_param(v, GP_POWER)) : 1.0f;
+    return density_param(v, GP_DENSITY) * top;
 }
 
 const density_model density_gas_model = {

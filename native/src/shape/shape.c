@@ -260,3 +260,27 @@ float shape_bounds_edge_distance(wisp_bounds_shape shape, aabb b, vec3 p)
                 fmaxf(fmaxf(b.min.z - p.z, p.z - b.max.z), 0.0f));
     return -v3_len(q);
 }
+
+float shape_bounds_column_radius(wisp_bounds_shape shape, aabb b)
+{
+    if (shape == WISP_BOUNDS_SPHERE) {
+        vec3 c;
+        float r;
+        inscribed_sphere(b, &c, &r);
+        return r;
+    }
+    return 0.5f * fminf(b.max.x - b.min.x, b.max.y - b.min.y);
+}
+
+float shape_bounds_axis_distance2(aabb b, vec3 p)
+{
+    float dx = p.x - 0.5f * (b.min.x + b.max.x), dy = p.y - 0.5f * (b.min.y + b.max.y);
+    return dx * dx + dy * dy;
+}
+
+float shape_bounds_cap_distance(wisp_bounds_shape shape, aabb b, vec3 p)
+{
+    if (shape == WISP_BOUNDS_SPHERE)
+        return shape_bounds_edge_distance(shape, b, p);
+    return fminf(p.z - b.min.z, b.max.z - p.z);
+}

@@ -43,5 +43,13 @@ aabb shape_union_bounds(const shape_prim *prims, size_t n);
  * sphere centred in b with radius half of b's smallest side. */
 int shape_bounds_inside(wisp_bounds_shape shape, aabb b, vec3 p);
 float shape_bounds_edge_distance(wisp_bounds_shape shape, aabb b, vec3 p);
+/* The widest vertical column about the bounds' centre that fits in them: its
+ * radius (the smaller horizontal half-width of a box, the sphere's radius). */
+float shape_bounds_column_radius(wisp_bounds_shape shape, aabb b);
+/* Squared horizontal distance from p to the bounds' vertical centre axis. */
+float shape_bounds_axis_distance2(aabb b, vec3 p);
+/* Distance from p to the bounds' top or bottom (the nearer; for a sphere,
+ * to its surface): the column's ends. */
+float shape_bounds_cap_distance(wisp_bounds_shape shape, aabb b, vec3 p);
 
 #endif
