@@ -300,6 +300,24 @@ WISP_API wisp_status wisp_volume_get_param(const wisp_volume *volume, const char
 WISP_API wisp_status wisp_volume_set_bounds(wisp_volume *volume, const double min[3],
                                             const double max[3], wisp_bounds_shape shape);
 WISP_API void wisp_volume_get_bounds(const wisp_volume *volume, double min[3], double max[3]);
+/* Affine placement: m is the row-major 4x4 matrix (last row 0 0 0 1) taking
+ * the volume's own frame to the world, world = m local.  Bounds, primitives,
+ * grids and wisp_volume_density are in the own frame; renders evaluate the
+ * model at m^-1 of each world point.  NULL or the identity: no transform
+ * (the default).  Refused (INVALID_ARGUMENT, message naming the entry or the
+ * property): a NaN or infinite entry, a last row other than 0 0 0 1, a
+ * singular linear part (a scale of 0), or a committed volume.
+ * wisp_volume_compose_transform builds m as Blender's matrix_world does:
+ * scale, then rotation by XYZ Euler angles in degrees (about x, then y,
+ * then z, fixed axes), then translation; any argument may be NULL. */
+WISP_API wisp_status wisp_volume_set_transform(wisp_volume *volume, const double m[16]);
+WISP_API void wisp_volume_get_transform(const wisp_volume *volume, double m[16]);
+WISP_API void wisp_volume_compose_transform(const double translate[3], const double rotate_deg[3],
+                                            const double scale[3], double m[16]);
+/* The world axis-aligned box around the transformed bounds (the bounds
+ * themselves without a transform). */
+WISP_API void wisp_volume_get_world_bounds(const wisp_volume *volume, double min[3],
+                                           double max[3]);
 /* Cloud macro shape: appends a primitive (world space), copied.  Only the
  * "cloud" model takes primitives; a degenerate one (radius <= 0, min >= max,
  * NaN, rounding above half the smallest side) is refused.  A cloud with no

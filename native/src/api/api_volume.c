@@ -222,6 +222,53 @@ void wisp_volume_get_bounds(const wisp_volume *v, double min[3], double max[3])
     max[2] = v->bounds.max.z;
 }
 
+wisp_status wisp_volume_set_transform(wisp_volume *v, const double m[16])
+{
+    if (!v)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    wisp_status s = check_mutable(v, "set_transform");
+    if (s != WISP_STATUS_OK)
+        return s;
+    double id[16];
+    xform_identity_matrix(id);
+    char err[256];
+    xform x;
+    if (!xform_from_matrix(&x, m ? m : id, err, sizeof err))
+        return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "transform: %s", err);
+    v->xf = x;
+    return WISP_STATUS_OK;
+}
+
+void wisp_volume_get_transform(const wisp_volume *v, double m[16])
+{
+    if (!m)
+        return;
+    if (v && v->xf.active)
+        memcpy(m, v->xf.m, sizeof v->xf.m);
+    else
+        xform_identity_matrix(m);
+}
+
+void wisp_volume_compose_transform(const double translate[3], const double rotate_deg[3],
+                                   const double scale[3], double m[16])
+{
+    if (m)
+        xform_compose(translate, rotate_deg, scale, m);
+}
+
+void wisp_volume_get_world_bounds(const wisp_volume *v, double min[3], double max[3])
+{
+    if (!v || !min || !max)
+        return;
+    aabb w = xform_world_box(&v->xf, v->bounds);
+    min[0] = w.min.x;
+    min[1] = w.min.y;
+    min[2] = w.min.z;
+    max[0] = w.max.x;
+    max[1] = w.max.y;
+    max[2] = w.max.z;
+}
+
 wisp_status wisp_volume_add_primitive(wisp_volume *v, const wisp_primitive *prim)
 {
     if (!v)

@@ -13,6 +13,7 @@
 #include "noise.h"
 #include "shape.h"
 #include "vec.h"
+#include "xform.h"
 #include "wisp/wisp.h"
 
 #define DENSITY_MAX_PARAMS 32
@@ -52,8 +53,9 @@ struct wisp_volume {
     wisp_context *ctx;
     const density_model *model;
     double params[DENSITY_MAX_PARAMS]; /* in table order, defaults at create */
-    aabb bounds;
+    aabb bounds;   /* in the volume's own frame, as are prims and density() */
     wisp_bounds_shape bounds_shape;
+    xform xf;      /* places that frame in the world (xform.h); inactive: identity */
     shape_prim *prims;
     size_t prim_count, prim_cap;
     /* grid model data: x fastest, mapped onto bounds, read by the rule of

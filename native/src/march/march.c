@@ -95,7 +95,10 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
         const scene_volume *sv = &scene->volumes[v];
         march_volume *mv = &mc->volumes[v];
         mv->vol = sv->volume;
-        mv->box = sv->volume->bounds;
+        mv->local = sv->volume->bounds;
+        mv->xf = sv->volume->xf.active;
+        memcpy(mv->to_local, sv->volume->xf.fi, sizeof mv->to_local);
+        mv->box = xform_world_box(&sv->volume->xf, mv->local);
         vec3 a = clamp_v(sv->optics.absorption), s = clamp_v(sv->optics.scattering);
         float x = clamp_coef(sv->optics.extinction);
         mv->extinction = v3_madd(a, s, x);
@@ -131,7 +134,7 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
                               : mv->step * MARCH_AUTO_SHADOW_FACTOR;
         if (!(mv->step > 0.0f))
             mv->step = mv->shadow_step = 1.0f;
-        if (ms->skip && !march_skip_build(&mv->skip, mv->vol, mv->box, mc->time)) {
+        if (ms->skip && !march_skip_build(&mv->skip, mv->vol, mv->local, mc->time)) {
             march_ctx_release(mc);
             return wisp_fail(scene->ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
         }
@@ -192,7 +195,7 @@ wisp_status march_ctx_cache(march_ctx *mc, wisp_progress_fn progress, void *user
         if (s != WISP_STATUS_OK)
             return s;
         if (mv->cache.node && mc->scene->march.skip &&
-            !march_skip_from_cache(&mv->skip, &mv->cache, mv->box))
+            !march_skip_from_cache(&mv->skip, &mv->cache, mv->local))
             return wisp_fail(mc->scene->ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
     }
     return WISP_STATUS_OK;
@@ -283,7 +286,40 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
      * sample on a face (POV-Ray's first sample of a segment sits exactly on
      * the container's entry face) can land a rounding error outside it and
      * read 0; clamping into the box makes such reads deterministic. */
-    aabb b = mv->box;
+    aabb b = mv->local;
+    float lx[MARCH_CHUNK], ly[MARCH_CHUNK], lz[MARCH_CHUNK];
+    if (mv->xf) {
+        /* in the volume's own frame, chunk by chunk; a point beyond the
+         * oriented box by more than rounding (a shadow-table node in a
+         * corner of the world box) reads 0, not its face's value */
+        for (size_t i0 = 0; i0 < n; i0 += MARCH_CHUNK) {
+            size_t m = n - i0 < MARCH_CHUNK ? n - i0 : MARCH_CHUNK;
+            vec3 e = v3_scale(v3_sub(b.max, b.min), 1e-4f);
+            size_t k = 0;
+            int idx[MARCH_CHUNK];
+            for (size_t i = 0; i < m; i++) {
+                vec3 q = xform_point(mv->to_local, v3(x[i0 + i], y[i0 + i], z[i0 + i]));
+                if (!(q.x >= b.min.x - e.x && q.x <= b.max.x + e.x && q.y >= b.min.y - e.y &&
+                      q.y <= b.max.y + e.y && q.z >= b.min.z - e.z && q.z <= b.max.z + e.z)) {
+                    out[i0 + i] = 0.0f;
+                    continue;
+                }
+                lx[k] = q.x;
+                ly[k] = q.y;
+                lz[k] = q.z;
+                idx[k++] = (int)i;
+            }
+            float ld[MARCH_CHUNK];
+            march_volume local = *mv;
+            local.xf = 0;
+            if (k)
+                march_density(mc, sc, &local, k, lx, ly, lz, ld);
+            sc->count.density_samples += m - k;
+            for (size_t i = 0; i < k; i++)
+                out[i0 + (size_t)idx[i]] = ld[i];
+        }
+        return;
+    }
     if (mv->cache.node) {
         /* A cache read costs about what the skip test would, so cached
          * volumes are read directly; the cache holds finite values >= 0,
@@ -339,7 +375,7 @@ size_t march_intervals(const march_ctx *mc, vec3 o, vec3 d, float tmin, float tm
     size_t nb = 0;
     for (size_t v = 0; v < mc->volume_count; v++) {
         float a, b;
-        if ((!sel || sel[v]) && aabb_intersect(mc->volumes[v].box, o, d, tmin, tmax, &a, &b) &&
+        if ((!sel || sel[v]) && march_volume_hit(&mc->volumes[v], o, d, tmin, tmax, &a, &b) &&
             b > a) {
             t0[v] = a;
             t1[v] = b;
@@ -516,7 +552,7 @@ void march_shadow_depth(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 to_
             continue;
         const march_volume *mv = &mc->volumes[w];
         float a, b;
-        if (!aabb_intersect(mv->box, p, to_light, 0.0f, dist, &a, &b) || !(b > a))
+        if (!march_volume_hit(mv, p, to_light, 0.0f, dist, &a, &b) || !(b > a))
             continue;
         float len = b - a;
         size_t n = march_step_count(len, mv->shadow_step);
@@ -571,7 +607,7 @@ vec3 march_shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit *
                     float a, b;
                     /* figure 3.4 left: the bounding box casts a hard shadow */
                     if (mv->shadow == SHADOW_BOUNDS &&
-                        aabb_intersect(mv->box, q, to_light, 0.0f, dist, &a, &b) && b >= a)
+                        march_volume_hit(mv, q, to_light, 0.0f, dist, &a, &b) && b >= a)
                         I = v3(0, 0, 0);
                 }
                 if (any && (I.x > 0.0f || I.y > 0.0f || I.z > 0.0f)) {
@@ -636,7 +672,9 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u)
         const march_skip *sk = na == 1 ? &mc->volumes[sc->active[0]].skip : NULL;
         if (sk && sk->empty) {
             float r0[MARCH_RUNS], r1[MARCH_RUNS];
-            int m = march_skip_live_runs(sk, o, d, a, b, r0, r1, MARCH_RUNS);
+            vec3 lo_ = o, ld_ = d;
+            march_volume_ray(&mc->volumes[sc->active[0]], &lo_, &ld_);
+            int m = march_skip_live_runs(sk, lo_, ld_, a, b, r0, r1, MARCH_RUNS);
             if (m >= 0) {
                 nruns = 0;
                 for (int r = 0; r < m; r++) {

@@ -35,6 +35,7 @@
 #include "scene.h"
 #include "solid.h"
 #include "vec.h"
+#include "xform.h"
 
 /* View samples (and shadow samples) whose densities are evaluated in one
  * density_batch call. */
@@ -51,7 +52,10 @@ typedef struct march_msgrid {
 
 typedef struct march_volume {
     const wisp_volume *vol;
-    aabb box;             /* the volume's bounds: density is 0 outside */
+    aabb box;             /* the world box around the volume: density is 0 outside */
+    aabb local;           /* the bounds in the volume's own frame: box when not xf */
+    int xf;               /* the volume has a transform (xform.h) */
+    float to_local[12];   /* xf: local from world, rows of 3x4 */
     vec3 extinction;      /* A + x S: sigma_t per unit density */
     vec3 scattering;      /* S */
     vec3 emission;        /* E */
@@ -168,6 +172,27 @@ vec3 march_ray(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, float u);
 vec3 march_ray_pov37(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d);
 
 /* ---- shared by march.c and march_pov37.c ---- */
+
+/* The ray o + t d in volume mv's own frame: the same t reaches the same
+ * point (affine maps keep the parameter), so t stays a world distance. */
+static inline void march_volume_ray(const march_volume *mv, vec3 *o, vec3 *d)
+{
+    if (mv->xf) {
+        *o = xform_point(mv->to_local, *o);
+        *d = xform_vector(mv->to_local, *d);
+    }
+}
+
+/* The interval [*t0, *t1] of the ray inside volume mv (its transformed
+ * bounds: an oriented box), clipped to [tmin, tmax]; 0 when it misses. */
+static inline int march_volume_hit(const march_volume *mv, vec3 o, vec3 d, float tmin, float tmax,
+                                   float *t0, float *t1)
+{
+    if (!mv->xf)
+        return aabb_intersect(mv->box, o, d, tmin, tmax, t0, t1);
+    march_volume_ray(mv, &o, &d);
+    return aabb_intersect(mv->local, o, d, tmin, tmax, t0, t1);
+}
 
 /* Density of volume mv at n points (x, y, z), batched; NaN and negative
  * values become 0, infinities are clamped (nothing non-finite enters the

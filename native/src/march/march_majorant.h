@@ -27,7 +27,7 @@
 typedef struct march_majorant {
     float *cell;    /* n[0] n[1] n[2] density bounds, x fastest; NULL: not built */
     int n[3];
-    aabb box;       /* the volume's bounds */
+    aabb box;       /* the volume's bounds, in its own frame */
     vec3 inv_cell;  /* cells per metre per axis */
     float scale;    /* sigma_t's largest channel per unit density (> 0) */
 } march_majorant;
@@ -40,10 +40,12 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                          float scale, float t);
 void march_majorant_release(march_majorant *m);
 
-/* The next tentative collision on the ray o + s d (|d| = 1) for s in
+/* The next tentative collision on the ray o + s d for s in
  * (s0, s1): walks the cells, drawing one exponential optical depth from r.
  * Returns 1 with *s and the cell's majorant *mu (> 0), or 0 when the ray
- * leaves [s0, s1] or the box first. */
+ * leaves [s0, s1] or the box first.  s is the world distance when the
+ * world direction has length 1, whatever |d| (a ray in a volume's own
+ * frame, march_volume_ray, keeps the world parameter). */
 int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
                         float *s, float *mu);
 

@@ -93,7 +93,9 @@ static wisp_status grid_trace(march_ctx *mc, march_scratch *scratch, int nthread
                 vec3 p = v3(g->origin.x + (inv[0] > 0.0f ? (float)i / inv[0] : 0.0f),
                             g->origin.y + (inv[1] > 0.0f ? (float)j / inv[1] : 0.0f),
                             g->origin.z + (inv[2] > 0.0f ? (float)k / inv[2] : 0.0f));
-                if (!node_live(&mv->maj, p))
+                vec3 pl = p, dl = v3(0, 0, 1);
+                march_volume_ray(mv, &pl, &dl);
+                if (!node_live(&mv->maj, pl))
                     continue;
                 /* one stream per node, whatever thread traces it */
                 rng_stream r = rng_stream_at((uint32_t)q, (uint32_t)v, 0u, 0x35f1u, mc->seed);

@@ -32,10 +32,19 @@ wisp_status march_path_prepare(march_ctx *mc)
         /* a volume that only emits still needs collisions to count its light */
         if (!(scale > 0.0f))
             scale = 1.0f;
-        if (!march_majorant_build(&mv->maj, mv->vol, &mv->cache, mv->box, scale, mc->time))
+        if (!march_majorant_build(&mv->maj, mv->vol, &mv->cache, mv->local, scale, mc->time))
             return wisp_fail(mc->scene->ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
     }
     return WISP_STATUS_OK;
+}
+
+/* The next tentative collision in volume mv along o + s d, s in (s0, s1):
+ * the majorant grid lies in the volume's own frame (march_volume_ray). */
+static int next_collision(const march_volume *mv, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
+                          float *s, float *mu)
+{
+    march_volume_ray(mv, &o, &d);
+    return march_majorant_next(&mv->maj, o, d, s0, s1, r, s, mu);
 }
 
 static float density_at(const march_ctx *mc, march_scratch *sc, const march_volume *mv, vec3 p)
@@ -57,7 +66,7 @@ static vec3 transmittance(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d
         if (for_solid ? mv->shadow != SHADOW_DENSITY : !march_volume_shadows(mc, w, (size_t)a))
             continue;
         float s = 0.0f, mu;
-        while (march_majorant_next(&mv->maj, p, dir, s, dist, r, &s, &mu)) {
+        while (next_collision(mv, p, dir, s, dist, r, &s, &mu)) {
             vec3 st = v3_scale(mv->extinction, density_at(mc, sc, mv, v3_madd(p, dir, s)));
             T = v3(T.x * fmaxf(0.0f, 1.0f - st.x / mu), T.y * fmaxf(0.0f, 1.0f - st.y / mu),
                    T.z * fmaxf(0.0f, 1.0f - st.z / mu));
@@ -188,7 +197,7 @@ static vec3 shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit 
                 const march_volume *mv = &mc->volumes[w];
                 /* figure 3.4 left: the bounding box casts a hard shadow */
                 blocked = mv->shadow == SHADOW_BOUNDS &&
-                          aabb_intersect(mv->box, q, to_light, 0.0f, dist, &a, &b) && b >= a;
+                          march_volume_hit(mv, q, to_light, 0.0f, dist, &a, &b) && b >= a;
             }
             I = blocked ? v3(0, 0, 0) : v3_mul(I, transmittance(mc, sc, q, to_light, dist, 0, 1, r));
         }
@@ -215,7 +224,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
         float tend = has_hit ? hit.t : INFINITY;
         /* every volume's first tentative collision; -1: none before tend */
         for (size_t v = 0; v < nv; v++)
-            if (!march_majorant_next(&mc->volumes[v].maj, o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
+            if (!next_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
                 sc->path_s[v] = -1.0f;
         int scattered = 0;
         for (;;) {
@@ -250,7 +259,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             if (u >= wa + ws) {
                 float k = (wa + ws + wn) / (mu * wn);
                 beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
-                if (!march_majorant_next(&mv->maj, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
+                if (!next_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
                     sc->path_s[a] = -1.0f;
                 continue;
             }

@@ -167,7 +167,11 @@ int march_skip_live_runs(const march_skip *sk, vec3 o, vec3 d, float a, float b,
             tdelta[ax] = INFINITY;
         }
     }
-    const float margin = 0.005f * cmin;
+    /* half a percent of a cell in the ray's parameter: a d longer or
+     * shorter than 1 (a ray taken into a volume's own frame) crosses a
+     * cell in less or more of it */
+    float dl = v3_len(d);
+    const float margin = fabsf(dl - 1.0f) > 1e-3f && dl > 0.0f ? 0.005f * cmin / dl : 0.005f * cmin;
     int count = 0, open = 0;
     float t = a;
     while (t < b) {

@@ -46,7 +46,8 @@ struct march_cache;
 int march_skip_from_cache(march_skip *sk, const struct march_cache *c, aabb box);
 void march_skip_release(march_skip *sk);
 
-/* The live runs of the ray o + t d (|d| = 1), t in [a, b], through the
+/* The live runs of the ray o + t d (any |d| > 0: a ray taken into a
+ * volume's own frame keeps its world t), t in [a, b], through the
  * grid: the parts that cross cells not flagged empty, found by walking the
  * cells the ray crosses (Amanatides and Woo 1987), in increasing order,
  * each grown by half a percent of the smallest cell side so that a sample

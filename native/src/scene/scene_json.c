@@ -23,6 +23,7 @@
 #include "json_read.h"
 #include "scene.h"
 #include "scene_json.h"
+#include "scene_transform.h"
 #include "view.h"
 
 #define IMAGE_MAX 16384
@@ -74,13 +75,13 @@ static wisp_status read_image(const json_reader *r, const cJSON *img, wisp_scene
     return WISP_STATUS_OK;
 }
 
-/* Union of the volumes' bounds, or [-1,1]^3 when there are none. */
+/* Union of the volumes' world bounds, or [-1,1]^3 when there are none. */
 static aabb volumes_union(const wisp_scene *s)
 {
     aabb u = {v3(-1, -1, -1), v3(1, 1, 1)};
     for (size_t i = 0; i < s->volume_count; i++) {
         double mn[3], mx[3];
-        wisp_volume_get_bounds(s->volumes[i].volume, mn, mx);
+        wisp_volume_get_world_bounds(s->volumes[i].volume, mn, mx);
         aabb b = {v3_from_d(mn), v3_from_d(mx)};
         if (i == 0)
             u = b;
@@ -833,7 +834,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
 {
     static const char *const keys[] = {"name",  "model", "bounds",      "params", "shape",
                                        "file",  "grid",  "level_set_to_fog", "optics",
-                                       "self_shadow", "shadow"};
+                                       "self_shadow", "shadow", "transform"};
     static const char *const bkeys[] = {"min", "max", "shape"};
     static const char *const bshapes[] = {"box", "sphere"};
     static const char *const shadows[] = {"density", "bounds", "none"};
@@ -1024,6 +1025,14 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     jr_path_key(p, path, "bounds");
     if ((st = wisp_volume_set_bounds(sv->volume, mn, mx, bshape)))
         return lib_fail(r, st, p);
+    if (jr_get(jv, "transform")) {
+        double m[16];
+        jr_path_key(p, path, "transform");
+        if ((st = scene_read_transform(r, jr_get(jv, "transform"), p, m)))
+            return st;
+        if ((st = wisp_volume_set_transform(sv->volume, m)))
+            return lib_fail(r, st, p);
+    }
 
     scene_optics_default(&sv->optics);
     sv->self_shadow = 1;
