@@ -50,6 +50,14 @@ EXPECT = {
     "sun_angle.json": "lights[0].angle: 200 must be less than 180",
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
+    "transform_singular.json": "volumes[0].transform.matrix: the matrix is singular",
+    "transform_scale_0.json": "volumes[0].transform.scale: the scale on y is 0",
+    "transform_rotate_length.json": "volumes[0].transform.rotate: expected an array of 3 numbers",
+    "transform_matrix_length.json": "volumes[0].transform.matrix: 12 entries",
+    "transform_matrix_and_rotate.json": 'volumes[0].transform.matrix: a matrix is the whole transform',
+    "transform_projective.json": "volumes[0].transform.matrix: the last row is [0, 0, -1, 0]",
+    "transform_matrix_huge.json": "volumes[0].transform.matrix[0]: 1e+300 is too large",
+    "transform_unknown_key.json": 'volumes[0].transform.rotation: unknown key; did you mean "rotate"?',
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

@@ -57,6 +57,27 @@ static size_t march_step_count(float len, float step)
 static float clamp_coef(float x) { return isfinite(x) && x > 0.0f ? x : 0.0f; }
 static vec3 clamp_v(vec3 v) { return v3(clamp_coef(v.x), clamp_coef(v.y), clamp_coef(v.z)); }
 
+/* The sides of volume mv's bounds as world lengths: the box's own without
+ * a transform; with one, each local side times the length its axis has
+ * in the world (the oriented box, not the world box around it).  diagonal:
+ * the world vector of the box's diagonal instead (its length is the
+ * diagonal's). */
+static vec3 march_volume_extent(const march_volume *mv, int diagonal)
+{
+    vec3 e = v3_sub(mv->local.max, mv->local.min);
+    if (!mv->xf)
+        return diagonal ? e : v3_sub(mv->box.max, mv->box.min);
+    const double *m = mv->vol->xf.m;
+    if (diagonal)
+        return v3((float)(m[0] * e.x + m[1] * e.y + m[2] * e.z),
+                  (float)(m[4] * e.x + m[5] * e.y + m[6] * e.z),
+                  (float)(m[8] * e.x + m[9] * e.y + m[10] * e.z));
+    float c[3];
+    for (int j = 0; j < 3; j++)
+        c[j] = (float)sqrt(m[j] * m[j] + m[4 + j] * m[4 + j] + m[8 + j] * m[8 + j]);
+    return v3(e.x * c[0], e.y * c[1], e.z * c[2]);
+}
+
 wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrator integrator,
                            float time)
 {
@@ -127,7 +148,7 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
         mv->sky_g = fmaxf(-0.65f, fminf(0.65f, 0.94f * mv->mean_cosine));
         mv->self_shadow = sv->self_shadow != 0;
         mv->shadow = sv->shadow;
-        float diag = v3_len(v3_sub(mv->box.max, mv->box.min));
+        float diag = v3_len(march_volume_extent(mv, 1));
         mv->step = isfinite(ms->step) && ms->step > 0.0f ? ms->step : diag / MARCH_AUTO_STEPS;
         mv->shadow_step = isfinite(ms->shadow_step) && ms->shadow_step > 0.0f
                               ? ms->shadow_step
@@ -178,7 +199,7 @@ int march_cache_res(const march_ctx *mc, size_t v)
     if (mc->integrator == WISP_INTEGRATOR_POV37)
         return MARCH_CACHE_POV37_RES;
     /* exact: a voxel per view step along the longest side */
-    vec3 size = v3_sub(mv->box.max, mv->box.min);
+    vec3 size = march_volume_extent(mv, 0);
     float longest = fmaxf(size.x, fmaxf(size.y, size.z));
     float r = ceilf(longest / mv->step);
     return isfinite(r) && r >= 1.0f && r <= (float)MARCH_CACHE_MAX_AUTO ? (int)r : 0;
