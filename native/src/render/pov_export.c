@@ -524,7 +524,7 @@ static double scene_radius(const wisp_scene *sc)
     double r = v3_len(sc->camera.position);
     for (size_t i = 0; i < sc->volume_count; i++) {
         double lo[3], hi[3];
-        wisp_volume_get_bounds(sc->volumes[i].volume, lo, hi);
+        wisp_volume_get_world_bounds(sc->volumes[i].volume, lo, hi);
         for (int a = 0; a < 3; a++) {
             if (fabs(lo[a]) * 1.7320508 > r)
                 r = fabs(lo[a]) * 1.7320508;
@@ -717,6 +717,29 @@ static void write_solids(pov_out *o, fmtbuf *f, const wisp_scene *sc)
     }
 }
 
+/* A volume's transform (world = M local, xform.h) as POV-Ray's matrix, in
+ * POV-Ray's axes: with P the swap of y and z (its own inverse) the map is
+ * P M P, and POV-Ray's matrix <...> multiplies row vectors, so its k-th
+ * triple is column k of P L P and the last is P t.  Nothing for none. */
+static void put_transform(pov_out *o, const wisp_volume *v)
+{
+    double m[16];
+    wisp_volume_get_transform(v, m);
+    double id[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    if (!memcmp(m, id, sizeof m))
+        return;
+    static const int p[3] = {0, 2, 1};
+    char t[12][32];
+    for (int k = 0; k < 3; k++)
+        for (int r = 0; r < 3; r++)
+            fmt_double(t[3 * k + r], sizeof t[0], m[4 * p[r] + p[k]]);
+    for (int r = 0; r < 3; r++)
+        fmt_double(t[9 + r], sizeof t[0], m[4 * p[r] + 3]);
+    put(o, "  // wisp's transform of the volume, in POV-Ray's axes\n"
+           "  matrix <%s, %s, %s,  %s, %s, %s,  %s, %s, %s,  %s, %s, %s>\n",
+        t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[9], t[10], t[11]);
+}
+
 static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scene_volume *sv,
                          const vol_out *vo, const wisp_pov_options *opt)
 {
@@ -835,7 +858,9 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
     if (no_shadow)
         put(o, "  no_shadow // wisp: self_shadow off or shadows off\n");
     put(o, "  // after interior{}, so the density moves with the box (POV-Ray 3.7)\n");
-    put(o, "  scale %s\n  translate %s\n}\n\n", pvec_d(f, ext), pvec_d(f, lo));
+    put(o, "  scale %s\n  translate %s\n", pvec_d(f, ext), pvec_d(f, lo));
+    put_transform(o, sv->volume);
+    put(o, "}\n\n");
 }
 
 /* ---- the whole export -------------------------------------------------- */
