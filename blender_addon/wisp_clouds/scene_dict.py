@@ -179,17 +179,12 @@ def scene_dict(scene, depsgraph=None, width=None, height=None, spp=1, sky_light=
 
 def limitations(scene, depsgraph=None):
     """What the wisp scene cannot carry over from Blender, as one sentence
-    for a WARNING report, or "": wisp volumes are axis-aligned boxes
-    (rotation is dropped) and the library takes one time per render or
-    export (the first volume's)."""
+    for a WARNING report, or "": the library takes one time per render or
+    export (the first volume's).  Rotation, scale and location are carried
+    (spec.volume_dict's transform)."""
     from . import spec as _spec
     obs = wisp_objects(scene)
     notes = []
-    rotated = [ob.name for ob in obs
-               if abs(ob.matrix_world.to_quaternion().angle) > 1e-6]
-    if rotated:
-        notes.append("rotation of %s is ignored (wisp volumes are axis-aligned)"
-                     % ", ".join(rotated))
     lamps = [ob for ob in scene.objects if ob.type == "LIGHT" and not ob.hide_render]
     points = [ob.name for ob in lamps if ob.data.type == "POINT"]
     if points:

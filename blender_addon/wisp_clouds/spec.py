@@ -72,12 +72,17 @@ def wisp_time(p, scene=None):
 def volume_dict(ob, p=None, world=False):
     """ob's wisp volume as a scene-format dict, in ob's local space (the
     .vdb is placed by the object's transform) or, with world=True, in world
-    space (location and scale applied; rotation is not representable in an
-    axis-aligned wisp volume and is ignored)."""
+    space: an object without rotation or shear gets its location and scale
+    applied to the bounds and shapes; any other keeps them local and
+    carries ob.matrix_world as the volume's "transform" matrix (world =
+    M local, as Blender places the object's data)."""
     p = p if p is not None else ob.wisp
     mn, mx = _vec(p.bounds_min), _vec(p.bounds_max)
     shapes = _shapes(ob, p)
-    if world:
+    matrix = None
+    if world and not _axis_aligned(ob.matrix_world):
+        matrix = [[float(ob.matrix_world[r][c]) for c in range(4)] for r in range(4)]
+    elif world:
         loc, _rot, scl = ob.matrix_world.decompose()
 
         def P(v):
@@ -99,7 +104,16 @@ def volume_dict(ob, p=None, world=False):
          "optics": optics_of(p), "self_shadow": True, "shadow": "density"}
     if shapes:
         d["shape"] = shapes
+    if matrix is not None:
+        d["transform"] = {"matrix": matrix}
     return d
+
+
+def _axis_aligned(m):
+    """Whether the 4x4 matrix only scales and translates (no rotation,
+    shear or projective part): then the bounds can carry it."""
+    return all(abs(m[r][c]) <= 1e-12 for r in range(3) for c in range(3) if r != c) and \
+        all(abs(m[3][c] - (1.0 if c == 3 else 0.0)) <= 1e-12 for c in range(4))
 
 
 def _safe_name(name):
