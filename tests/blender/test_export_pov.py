@@ -1,5 +1,6 @@
 """File > Export > wisp POV-Ray writes .pov + df3 through the library, and
 POV-Ray renders it showing the cloud; a frame range gets per-frame names."""
+import math
 import os
 import shutil
 import sys
@@ -60,12 +61,21 @@ T.check(names == ["anim_0001.pov", "anim_0001_wisp_Cloud_0001.df3", "anim_0002.p
                   "anim_0002_wisp_Cloud_0002.df3"],
         "one .pov and one per-frame df3 per frame: %s" % names)
 
-# What wisp cannot carry over is said, not silently dropped: an unrotated
-# single volume has nothing to report; a rotated one is named.
-from wisp_clouds import scene_dict  # noqa: E402
+# What wisp cannot carry over is said, not silently dropped: a single
+# volume has nothing to report, rotated or not; a rotated one carries
+# its object's matrix as the volume's transform, and the .pov its matrix.
+from wisp_clouds import scene_dict, spec  # noqa: E402
 T.check(scene_dict.limitations(sc) == "", "nothing to warn about: %r" % scene_dict.limitations(sc))
 ob.rotation_euler = (0.0, 0.0, 0.5)
 bpy.context.view_layer.update()
-note = scene_dict.limitations(sc)
-T.check("rotation" in note and ob.name in note, "a rotated volume is named: %r" % note)
+T.check(scene_dict.limitations(sc) == "", "a rotation is no limitation: %r" % scene_dict.limitations(sc))
+d = spec.volume_dict(ob, world=True)
+m = d.get("transform", {}).get("matrix")
+T.check(m is not None and abs(m[0][1] + math.sin(0.5)) < 1e-6,
+        "the rotated volume carries matrix_world: %r" % (m,))
+r = bpy.ops.wisp.export_pov(filepath=os.path.join(T.TMP, "turned.pov"))
+T.check(r == {"FINISHED"}, "export the rotated volume")
+T.check("// wisp's transform of the volume, in POV-Ray's axes\n  matrix <"
+        in open(os.path.join(T.TMP, "turned.pov")).read(),
+        "the container is placed by POV-Ray's matrix")
 T.done()

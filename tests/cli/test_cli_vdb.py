@@ -320,8 +320,6 @@ def bad_cases(tmp_path):
     fr = one()
     fr.transform = vdb.createFrustumTransform(xyzMin=(0, 0, 0), xyzMax=(10, 10, 10), taper=0.5,
                                               depth=5.0)
-    rot = one()
-    rot.transform = vdb.createLinearTransform([[0, 1, 0, 0], [-1, 0, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
     neg = one()
     neg.getAccessor().setValueOn((4, -5, 6), -0.8)
     nan = one()
@@ -336,12 +334,11 @@ def bad_cases(tmp_path):
         "nan": (write(tmp_path / "nan.vdb", nan), ["'density'", "nan", "[-4, 5, 7]"]),
         "level_set": (write(tmp_path / "level_set.vdb", ls), ["'density'", "level set", "--level-set"]),
         "frustum": (write(tmp_path / "frustum.vdb", fr), ["'density'", "Frustum"]),
-        "rotated": (write(tmp_path / "rotated.vdb", rot), ["'density'", "rotated"]),
     }
 
 
 @pytest.mark.parametrize("case", ["no_density", "vec3", "two", "negative", "nan", "level_set",
-                                  "frustum", "rotated"])
+                                  "frustum"])
 def test_bad_grid_exits_2_naming_file_and_grid(tmp_path, case):
     path, words = bad_cases(tmp_path)[case]
     out = tmp_path / "scene.json"
@@ -477,3 +474,106 @@ def test_grid_keys_are_checked(tmp_path, volume, path, words):
     sp.write_text(json.dumps({"volumes": [volume]}))
     r = run("render", sp, "-o", tmp_path / "x.png", "--width", 8, "--height", 8)
     assert_refused(r, "s.json", path, *words)
+
+
+# ---- affine transforms -------------------------------------------------------
+
+
+def l_shape(transform):
+    """An L of voxels (asymmetric under every turn), placed by transform."""
+    g = fog()
+    g.transform = transform
+    acc = g.getAccessor()
+    for i in range(0, 8):
+        acc.setValueOn((i, 0, 0), 1.0)
+    for j in range(1, 4):
+        acc.setValueOn((0, j, 0), 0.5)
+    acc.setValueOn((7, 0, 1), 2.0)
+    return g
+
+
+def row_vector(m):
+    """OpenVDB's matrices act on row vectors: the transpose of wisp's."""
+    return [[m[c][r] for c in range(4)] for r in range(4)]
+
+
+@pytest.mark.parametrize("integrator", ["exact", "pov37"])
+def test_rotated_vdb_renders_as_its_grid_turned_by_the_scene(tmp_path, integrator):
+    """A .vdb whose transform turns its index axes 90 degrees about z (and
+    scales them by 0.1 and 0.15, and moves them) renders as the same voxels
+    with an axis-aligned transform, turned by the scene's "transform": the
+    same picture up to float rounding (cos 90 degrees is 6e-17 in the
+    scene's composition, 0 in the file's matrix).  And not as the unturned
+    grid: the L must turn."""
+    own = [[0, -0.15, 0, 0.2], [0.1, 0, 0, -0.1], [0, 0, 0.1, 0.05], [0, 0, 0, 1]]
+    turned = write(tmp_path / "turned.vdb",
+                   l_shape(vdb.createLinearTransform(row_vector(own))))
+    straight = write(tmp_path / "straight.vdb", l_shape(vdb.createLinearTransform(
+        row_vector([[0.1, 0, 0, 0], [0, 0.15, 0, 0], [0, 0, 0.1, 0], [0, 0, 0, 1]]))))
+    a = top_view_scene(turned, cx=0, cy=0.3)
+    a["march"]["integrator"] = integrator
+    b = json.loads(json.dumps(a))
+    b["volumes"][0]["file"] = str(straight)
+    b["volumes"][0]["transform"] = {"rotate": [0, 0, 90], "translate": [0.2, -0.1, 0.05]}
+    c = json.loads(json.dumps(b))
+    del c["volumes"][0]["transform"]
+    ia, ib, ic = render(tmp_path, a, "a"), render(tmp_path, b, "b"), render(tmp_path, c, "c")
+    print("turned .vdb against the scene's turn: max %.3g of peak %.3g; against unturned MAE %.3g"
+          % (np.abs(ia - ib).max(), ia.max(), np.abs(ia - ic).mean()))
+    assert ia.max() > 0.05
+    assert np.abs(ia - ib).max() <= 1e-5 * ia.max(), np.abs(ia - ib).max()
+    assert np.abs(ia - ic).mean() > 0.1 * ia.mean()
+    # the L's long arm (0.8 m against 0.45 m) runs along world y when
+    # turned, along x when not
+    ys, xs = np.nonzero(ia > 0.05 * ia.max())
+    assert np.ptp(ys) > np.ptp(xs) + 8, (np.ptp(xs), np.ptp(ys))
+    ys, xs = np.nonzero(ic > 0.05 * ic.max())
+    assert np.ptp(xs) > np.ptp(ys) + 8, (np.ptp(xs), np.ptp(ys))
+    r = run("info", turned, "--json")
+    assert r.returncode == 0, r.stderr
+
+
+def test_bake_of_a_transformed_volume_writes_the_transform(tmp_path):
+    """wisp bake of a turned, scaled volume to .vdb: OpenVDB places each
+    voxel centre at the volume's transform of the voxel's centre in the
+    volume's own frame (within 2e-7 m: the volume keeps its bounds in float,
+    2^-24 of 0.5 m, times the scale 2, with a margin), and reading the file back renders the same
+    picture as the volume itself: pov37 MAE below 0.01 (measured 0.0054,
+    all of it at the box's edges, where the .vdb's trilinear read blends
+    the hard face over a voxel, a 20x10x8 grid seen at 64x48 pixels)."""
+    vol = {"name": "v", "model": "uniform", "params": {"density": 2},
+           "bounds": {"min": [-0.5, -0.25, -0.2], "max": [0.5, 0.25, 0.2]},
+           "transform": {"translate": [0.3, 0.1, 0], "rotate": [10, 20, 30], "scale": [1.5, 1, 2]}}
+    sp = tmp_path / "s.json"
+    sp.write_text(json.dumps({"volumes": [vol]}))
+    out = tmp_path / "b.vdb"
+    r = run("bake", sp, "--res", "20,10,8", "-o", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    g = vdb.read(str(out), "density")
+    # T R S of the scene format (docs/scene-format.md), written out here
+    lo, hi = np.array([-0.5, -0.25, -0.2]), np.array([0.5, 0.25, 0.2])
+    h = (hi - lo) / np.array([20, 10, 8])
+    rx, ry, rz = np.radians([10, 20, 30])
+    Rx = np.array([[1, 0, 0], [0, np.cos(rx), -np.sin(rx)], [0, np.sin(rx), np.cos(rx)]])
+    Ry = np.array([[np.cos(ry), 0, np.sin(ry)], [0, 1, 0], [-np.sin(ry), 0, np.cos(ry)]])
+    Rz = np.array([[np.cos(rz), -np.sin(rz), 0], [np.sin(rz), np.cos(rz), 0], [0, 0, 1]])
+    L = Rz @ Ry @ Rx @ np.diag([1.5, 1, 2])
+    (i0, j0, k0), _ = g.evalActiveVoxelBoundingBox()
+    for v in [(0, 0, 0), (19, 0, 0), (0, 9, 7), (19, 9, 7), (5, 3, 2)]:
+        local = lo + (np.array(v) + 0.5) * h
+        want = L @ local + np.array([0.3, 0.1, 0])
+        got = np.array(g.transform.indexToWorld((i0 + v[0], j0 + v[1], k0 + v[2])))
+        assert np.abs(got - want).max() < 2e-7, (v, got, want)
+    # and the file renders where the volume does
+    scene = {"image": {"width": 64, "height": 48}, "background": 1, "ambient": 0, "lights": [],
+             "camera": {"position": [0.5, -4, 1], "look_at": [0.3, 0.1, 0], "fov": 40},
+             "march": {"integrator": "pov37", "shadows": "none"},
+             "volumes": [dict(vol, optics={"absorption": 1, "scattering": 0})]}
+    ref = render(tmp_path, scene, "ref")
+    scene["volumes"] = [{"name": "v", "model": "grid", "file": str(out),
+                         "optics": {"absorption": 1, "scattering": 0}}]
+    back = render(tmp_path, scene, "back")
+    print("baked .vdb against the volume: MAE %.4g over %d box pixels" % (
+        np.abs(ref - back).mean(), (ref < 0.9).sum()))
+    assert (ref < 0.9).sum() > 200
+    assert np.abs(ref - back).mean() < 1e-2, np.abs(ref - back).mean()

@@ -369,6 +369,14 @@ WISP_API void wisp_grid_dims(const wisp_grid *grid, size_t dims[3]);
 /* World bounds the grid covers (set by bake; [0,1]^3 for a read df3). */
 WISP_API void wisp_grid_bounds(const wisp_grid *grid, double min[3], double max[3]);
 WISP_API void wisp_grid_set_bounds(wisp_grid *grid, const double min[3], const double max[3]);
+/* The affine placement of the grid's bounds in the world (row-major 4x4,
+ * world = m own, as wisp_volume_set_transform): the identity unless the
+ * grid came from a .vdb whose transform rotates, shears or mirrors, or
+ * from wisp_bake of a transformed volume; wisp_grid_write_vdb writes it
+ * into the .vdb's transform.  set_transform: NULL or the identity clears
+ * it; a non-affine or non-finite matrix is refused (INVALID_ARGUMENT). */
+WISP_API void wisp_grid_get_transform(const wisp_grid *grid, double m[16]);
+WISP_API wisp_status wisp_grid_set_transform(wisp_grid *grid, const double m[16]);
 /* The grid's values; owned by the grid. */
 WISP_API float *wisp_grid_data(wisp_grid *grid);
 WISP_API const float *wisp_grid_data_const(const wisp_grid *grid);
@@ -444,7 +452,9 @@ typedef struct wisp_vdb_read_options {
  * that name, a grid of another value type (vec3s, ...), a level set without
  * level_set_to_fog, no active voxels, a value or background below 0 or not
  * finite (with its OpenVDB index coordinates), a frustum or other non-affine
- * transform, a rotated or sheared one (wisp grids are axis-aligned).
+ * transform.  A rotated, sheared or mirrored affine transform is read:
+ * the bounds are then in the grid's own frame (index times each index
+ * axis's world length) and wisp_grid_get_transform places them.
  * opt NULL reads "density".  wisp_grid_read_vdb is the same with opt NULL. */
 WISP_API wisp_status wisp_grid_read_vdb_grid(wisp_context *ctx, const char *path,
                                              const wisp_vdb_read_options *opt, wisp_grid **out);

@@ -6,6 +6,7 @@
 
 #include "context.h"
 #include "grid.h"
+#include "xform.h"
 
 wisp_status grid_check_size(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
                             size_t *bytes)
@@ -95,6 +96,31 @@ void wisp_grid_set_bounds(wisp_grid *grid, const double min[3], const double max
         return;
     memcpy(grid->min, min, sizeof grid->min);
     memcpy(grid->max, max, sizeof grid->max);
+}
+
+void wisp_grid_get_transform(const wisp_grid *grid, double m[16])
+{
+    if (!m)
+        return;
+    if (grid && grid->has_xform)
+        memcpy(m, grid->xform, sizeof grid->xform);
+    else
+        xform_identity_matrix(m);
+}
+
+wisp_status wisp_grid_set_transform(wisp_grid *grid, const double m[16])
+{
+    if (!grid)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    double id[16];
+    xform_identity_matrix(id);
+    char err[256];
+    xform x;
+    if (!xform_from_matrix(&x, m ? m : id, err, sizeof err))
+        return wisp_fail(grid->ctx, WISP_STATUS_INVALID_ARGUMENT, "grid transform: %s", err);
+    grid->has_xform = x.active;
+    memcpy(grid->xform, x.m, sizeof grid->xform);
+    return WISP_STATUS_OK;
 }
 
 float *wisp_grid_data(wisp_grid *grid) { return grid ? grid->data : NULL; }

@@ -49,6 +49,11 @@ struct wisp_grid {
     grid_sampling sampling; /* GRID_SAMPLE_POV_DF3 unless read from a .vdb */
     float background;       /* value beyond the block (VDB_BOX; 0 otherwise) */
     int index_min[3];       /* a .vdb's index coordinate of voxel (0,0,0); 0 otherwise */
+    /* has_xform: min/max are in the grid's own frame, placed in the world
+     * by xform (row-major 4x4, world = xform own): a .vdb whose transform
+     * rotates, shears or mirrors, or a bake of a transformed volume */
+    int has_xform;
+    double xform[16];
 };
 
 /* Allocates a zero-filled grid with bounds [0,1]^3.  A zero dimension is

@@ -175,6 +175,11 @@ wisp_status wisp_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, dou
         return s;
     }
     wisp_volume_get_bounds(v, g->min, g->max);
+    /* the grid is in the volume's own frame: keep its placement */
+    if (v->xf.active) {
+        g->has_xform = 1;
+        memcpy(g->xform, v->xf.m, sizeof g->xform);
+    }
     *out = g;
     return WISP_STATUS_OK;
 }

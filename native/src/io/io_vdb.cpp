@@ -353,7 +353,17 @@ wisp_status vdb_write(const vdb_host *host, const wisp_grid *grid, const char *p
         g->setName("density");
         g->setGridClass(openvdb::GRID_FOG_VOLUME);
         openvdb::Coord o;
-        g->setTransform(make_transform(mn, mx, dims, &o));
+        openvdb::math::Transform::Ptr xf = make_transform(mn, mx, dims, &o);
+        if (grid->has_xform) {
+            /* then the grid's placement: world = xform own, for row
+             * vectors its transpose */
+            openvdb::Mat4d p;
+            for (int r = 0; r < 4; r++)
+                for (int c = 0; c < 4; c++)
+                    p(c, r) = grid->xform[4 * r + c];
+            xf->postMult(p);
+        }
+        g->setTransform(xf);
         openvdb::CoordBBox box(o, o + openvdb::Coord((int)dims[0] - 1, (int)dims[1] - 1,
                                                      (int)dims[2] - 1));
         /* Dense wants a mutable pointer but copyFromDense only reads it. */
@@ -453,6 +463,39 @@ void world_box(const openvdb::math::Transform &xf, const openvdb::CoordBBox &box
     }
 }
 
+/* An affine transform that rotates, shears or mirrors, split into the
+ * grid's own frame and its placement: the own frame is the index space
+ * scaled by each index axis's world length h (so a voxel is h wide there,
+ * centred on i h), and m (row-major, column vectors: world = m own) is the
+ * rest, L diag(1/h) and the translation.  mn/mx get the index box's voxel
+ * boxes in the own frame.  Returns false for an axis of length 0. */
+bool own_frame(const openvdb::math::Transform &xf, const openvdb::CoordBBox &box, double mn[3],
+               double mx[3], double m[16])
+{
+    /* OpenVDB's matrices act on row vectors: row a is index axis a's image,
+     * row 3 the translation */
+    openvdb::Mat4d a = xf.baseMap()->getAffineMap()->getMat4();
+    double h[3];
+    for (int r = 0; r < 3; r++) {
+        h[r] = std::sqrt(a(r, 0) * a(r, 0) + a(r, 1) * a(r, 1) + a(r, 2) * a(r, 2));
+        if (!(h[r] > 0) || !std::isfinite(h[r]))
+            return false;
+    }
+    for (int r = 0; r < 3; r++) {
+        for (int c = 0; c < 3; c++)
+            m[4 * r + c] = a(c, r) / h[c];
+        m[4 * r + 3] = a(3, r);
+        m[12 + r] = 0.0;
+    }
+    m[15] = 1.0;
+    openvdb::Coord d = box.dim();
+    for (int k = 0; k < 3; k++) {
+        mn[k] = ((double)box.min()[k] - 0.5) * h[k];
+        mx[k] = mn[k] + h[k] * (double)d[k];
+    }
+    return true;
+}
+
 wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                      const wisp_vdb_read_options *opt, wisp_grid **out)
 {
@@ -508,10 +551,9 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
         file.close();
         if (!fg)
             return host->fail(ctx, WISP_STATUS_PARSE, "%s: grid '%s' is not a float grid", path, gn);
-        std::string xfbad = transform_problem(fg->transform());
-        if (!xfbad.empty())
+        if (!fg->transform().baseMap()->isLinear())
             return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: grid '%s' has %s", path, gn,
-                              xfbad.c_str());
+                              transform_problem(fg->transform()).c_str());
         if (fg->getGridClass() == openvdb::GRID_LEVEL_SET) {
             if (!opt || !opt->level_set_to_fog)
                 return host->fail(ctx, WISP_STATUS_PARSE,
@@ -553,7 +595,17 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                               path, gn, (double)v, c.x(), c.y(), c.z());
         }
         double wmin[3], wmax[3];
-        world_box(fg->transform(), box, wmin, wmax);
+        if (transform_problem(fg->transform()).empty()) {
+            world_box(fg->transform(), box, wmin, wmax);
+        } else if (!own_frame(fg->transform(), box, wmin, wmax, grid->xform)) {
+            host->grid_destroy(grid);
+            return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                              "%s: grid '%s' has a singular transform (an index axis of length "
+                              "0): its voxels have no volume",
+                              path, gn);
+        } else {
+            grid->has_xform = 1;
+        }
         for (int a = 0; a < 3; a++) {
             grid->min[a] = wmin[a];
             grid->max[a] = wmax[a];

@@ -709,6 +709,10 @@ static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const c
         st = wisp_grid_read_vdb_grid(r->ctx, full, &o, &g);
         if (!st) {
             st = wisp_volume_set_grid_from(v, g);
+            double gm[16];
+            wisp_grid_get_transform(g, gm);
+            if (!st) /* a rotated .vdb: its bounds are in its own frame */
+                st = wisp_volume_set_transform(v, gm);
             wisp_grid_bounds(g, gmin, gmax);
             *have_grid_bounds = 1;
         }
@@ -1030,6 +1034,9 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         jr_path_key(p, path, "transform");
         if ((st = scene_read_transform(r, jr_get(jv, "transform"), p, m)))
             return st;
+        double own[16]; /* a .vdb's own placement, if any, comes first */
+        wisp_volume_get_transform(sv->volume, own);
+        scene_transform_after(m, own);
         if ((st = wisp_volume_set_transform(sv->volume, m)))
             return lib_fail(r, st, p);
     }

@@ -47,6 +47,19 @@ static wisp_status read_matrix(const json_reader *r, const cJSON *jm, const char
     return WISP_STATUS_OK;
 }
 
+void scene_transform_after(double m[16], const double inner[16])
+{
+    double r[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double s = 0.0;
+            for (int k = 0; k < 4; k++)
+                s += m[4 * i + k] * inner[4 * k + j];
+            r[4 * i + j] = s;
+        }
+    memcpy(m, r, sizeof r);
+}
+
 wisp_status scene_read_transform(const json_reader *r, const cJSON *jt, const char *path,
                                  double m[16])
 {

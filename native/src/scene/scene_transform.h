@@ -17,4 +17,7 @@
 wisp_status scene_read_transform(const json_reader *r, const cJSON *jt, const char *path,
                                  double m[16]);
 
+/* m = m inner: the transform inner (a .vdb's own placement) followed by m. */
+void scene_transform_after(double m[16], const double inner[16]);
+
 #endif
