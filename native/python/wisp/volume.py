@@ -35,7 +35,9 @@ def _primitive(p):
 
 class Volume(Handle):
     """Volume("cloud", params={"seed": 3}, bounds=((-1,-1,-1), (1,1,1)),
-    primitives=[{"type": "sphere", "center": (0,0,0), "radius": 0.8}]).
+    primitives=[{"type": "sphere", "center": (0,0,0), "radius": 0.8}],
+    transform={"rotate": (0, 0, 30)}) (a dict of set_transform's keywords,
+    or a 4x4 matrix).
 
     commit=True (the default) commits at once; pass commit=False to keep
     setting and call commit() yourself.  After commit it is immutable and
@@ -44,7 +46,7 @@ class Volume(Handle):
     _destroy_name = "wisp_volume_destroy"
 
     def __init__(self, model, params=None, bounds=None, bounds_shape="box", primitives=(),
-                 grid=None, df3=None, context=None, commit=True, _borrowed=None):
+                 grid=None, df3=None, context=None, commit=True, transform=None, _borrowed=None):
         if _borrowed is not None:  # a scene's volume: not ours to destroy
             ptr, ctx, parent = _borrowed
             super().__init__(ptr, ctx, owned=False, parent=parent)
@@ -63,6 +65,10 @@ class Volume(Handle):
             self.set_grid(grid)
         if df3 is not None:
             _lib.lib().wisp_volume_load_df3(self, _lib.cstr(df3))
+        if isinstance(transform, dict):
+            self.set_transform(**transform)
+        elif transform is not None:
+            self.set_transform(transform)
         if commit:
             self.commit()
 
@@ -91,6 +97,45 @@ class Volume(Handle):
     def bounds(self):
         mn, mx = _lib.D3(), _lib.D3()
         _lib.lib().wisp_volume_get_bounds(self, mn, mx)
+        return tuple(mn), tuple(mx)
+
+    def set_transform(self, matrix=None, translate=None, rotate=None, scale=None):
+        """Places the volume's own frame in the world: matrix (4x4 rows or
+        16 numbers, world = matrix local, last row 0 0 0 1), or translate,
+        rotate (degrees, XYZ Euler as Blender's) and scale (a number or
+        three), composed T R S; nothing clears it."""
+        import math
+        if matrix is not None:
+            if translate is not None or rotate is not None or scale is not None:
+                raise ValueError("give a matrix or translate/rotate/scale, not both")
+            flat = [float(x) for row in matrix for x in (row if hasattr(row, "__len__") else [row])]
+        else:
+            t = list(translate or (0.0, 0.0, 0.0))
+            s = [float(scale)] * 3 if isinstance(scale, (int, float)) else list(scale or (1, 1, 1))
+            m = [[s[0], 0, 0], [0, s[1], 0], [0, 0, s[2]]]
+            for axis, deg in enumerate(rotate or (0.0, 0.0, 0.0)):
+                c, sn = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+                i, j = (axis + 1) % 3, (axis + 2) % 3
+                r = [[1.0 if a == b else 0.0 for b in range(3)] for a in range(3)]
+                r[i][i], r[i][j], r[j][i], r[j][j] = c, -sn, sn, c
+                m = [[sum(r[a][k] * m[k][b] for k in range(3)) for b in range(3)] for a in range(3)]
+            flat = m[0] + [t[0]] + m[1] + [t[1]] + m[2] + [t[2]] + [0.0, 0.0, 0.0, 1.0]
+        if len(flat) != 16:
+            raise ValueError("a 4x4 matrix has 16 numbers, not %d" % len(flat))
+        _lib.lib().wisp_volume_set_transform(self, (ctypes.c_double * 16)(*flat))
+
+    @property
+    def transform(self):
+        """The 4x4 matrix (rows) placing the volume in the world."""
+        m = (ctypes.c_double * 16)()
+        _lib.lib().wisp_volume_get_transform(self, m)
+        return tuple(tuple(m[4 * r:4 * r + 4]) for r in range(4))
+
+    @property
+    def world_bounds(self):
+        """The world box around the transformed bounds."""
+        mn, mx = _lib.D3(), _lib.D3()
+        _lib.lib().wisp_volume_get_world_bounds(self, mn, mx)
         return tuple(mn), tuple(mx)
 
     def add_primitive(self, prim):

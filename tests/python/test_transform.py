@@ -1,0 +1,43 @@
+"""A volume's transform through the binding: Volume.set_transform composes
+translate, rotate (XYZ Euler, degrees) and scale in Python, the scene
+reader composes the same keys in C; the two must agree to double rounding
+(1e-15 per entry), and bad transforms raise the library's message."""
+import math
+
+import pytest
+
+import wisp
+
+
+def test_python_and_scene_reader_compose_the_same_matrix(ctx):
+    keys = {"translate": [0.3, -1.0, 2.0], "rotate": [25.0, -40.0, 70.0], "scale": [1.5, 0.5, 2.0]}
+    v = wisp.Volume("uniform", context=ctx, transform=keys)
+    s = wisp.Scene({"volumes": [{"model": "uniform", "transform": keys}]}, context=ctx)
+    a, b = v.transform, s.volume(0).transform
+    for r in range(4):
+        for c in range(4):
+            assert a[r][c] == pytest.approx(b[r][c], abs=1e-15), (r, c, a, b)
+    # Blender's convention: rotate [0, 0, 90] takes local x to world y
+    v2 = wisp.Volume("uniform", context=ctx, commit=False)
+    v2.set_transform(rotate=[0, 0, 90])
+    m = v2.transform
+    assert (m[0][0], m[1][0]) == pytest.approx((0.0, 1.0), abs=1e-15)
+    # the world box of [-1,1]^3 turned 45 degrees about z is sqrt(2) wide
+    v3 = wisp.Volume("uniform", context=ctx, commit=False)
+    v3.set_transform(rotate=[0, 0, 45])
+    mn, mx = v3.world_bounds
+    assert mx[0] == pytest.approx(math.sqrt(2), abs=1e-6)
+    assert mx[2] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_bad_transforms_raise_the_library_message(ctx):
+    v = wisp.Volume("uniform", context=ctx, commit=False)
+    with pytest.raises(wisp.WispError) as e:
+        v.set_transform(scale=[1, 0, 1])
+    assert e.value.status == wisp.INVALID_ARGUMENT and "singular" in e.value.message
+    with pytest.raises(wisp.WispError) as e:
+        v.set_transform([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0.5, 1]])
+    assert "last row" in e.value.message
+    with pytest.raises(ValueError):
+        v.set_transform([1, 0, 0])
+    assert v.transform[0] == (1.0, 0.0, 0.0, 0.0)  # unchanged by the refusals
