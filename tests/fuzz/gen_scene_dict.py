@@ -9,7 +9,7 @@ and word the format knows and no others.
 
 The words are:
   - every string in a `static const char *const NAME[] = {...};` table of
-    native/src/scene/scene_json.c (the allowed keys of each object and the values
+    native/src/scene/scene_json.c and scene_transform.c (the allowed keys of each object and the values
     of each enumeration: jr_check_object and jr_enum read those tables);
   - every string that scene_json.c compares a key or value with by strcmp
     ("comment", "auto", "off");
@@ -21,10 +21,13 @@ The words are:
 diff) when they differ: a key added to the reader without regenerating the
 dictionary fails the test fuzz.dict."""
 import difflib
+import os
 import re
 import subprocess
 import sys
 
+# Readers beside scene_json.c whose key tables belong to the format too.
+READERS_BESIDE = ["scene_transform.c"]
 # Files in fuzz_scene's base folder (fuzz_scene.c, LLVMFuzzerInitialize).
 HARNESS_FILES = ["grid.df3", "x.df3"]
 # JSON structure and values that byte mutation needs help to make.
@@ -54,6 +57,8 @@ def program_words(program):
 
 def render(program, scene_json_c):
     words = source_words(scene_json_c) | program_words(program) | set(HARNESS_FILES)
+    for extra in READERS_BESIDE:  # the readers scene_json.c hands objects to
+        words |= source_words(os.path.join(os.path.dirname(scene_json_c), extra))
     bad = [w for w in words if not re.fullmatch(r"[A-Za-z0-9_.]+", w)]
     if bad:
         raise SystemExit("gen_scene_dict.py: unexpected characters in %r" % bad)
