@@ -262,6 +262,16 @@ int cmd_import(int argc, char **argv)
         dir[a] /= dl;
     }
     r = 0.5 * sqrt(r);
+    {
+        /* a .vdb that rotates its grid: the bounds are in the grid's own
+         * frame (index times voxel size), and its transform, which the
+         * scene reader applies, is a rigid motion there: move the centre */
+        double m[16], w[3];
+        wisp_grid_get_transform(g, m);
+        for (int a = 0; a < 3; a++)
+            w[a] = m[4 * a] * c[0] + m[4 * a + 1] * c[1] + m[4 * a + 2] * c[2] + m[4 * a + 3];
+        memcpy(c, w, sizeof c);
+    }
     if (!have_density) {
         /* Without --density: a full-valued voxel column across the thinnest
          * side has optical depth 4, so any grid shows up at first render. */

@@ -163,7 +163,7 @@ static void print_grid_list_text(const wisp_vdb_grid_info *gi, size_t listed, si
         printf("    transform    %s, voxel size [%g, %g, %g]%s\n", g->transform, g->voxel_size[0],
                g->voxel_size[1], g->voxel_size[2],
                !g->affine ? " (not affine: wisp cannot read it)"
-               : !g->axis_aligned ? " (rotated, sheared or mirrored: wisp cannot read it)" : "");
+               : !g->axis_aligned ? " (rotated, sheared or mirrored: read in the grid's own frame, placed by this)" : "");
         if (g->affine)
             for (int r = 0; r < 3; r++)
                 printf("      [%g, %g, %g, %g]\n", g->matrix[4 * r], g->matrix[4 * r + 1],
