@@ -531,6 +531,13 @@ def test_rotated_vdb_renders_as_its_grid_turned_by_the_scene(tmp_path, integrato
     assert np.ptp(xs) > np.ptp(ys) + 8, (np.ptp(xs), np.ptp(ys))
     r = run("info", turned, "--json")
     assert r.returncode == 0, r.stderr
+    # wisp import frames the placed grid: its camera looks at the world
+    # centre of the L's box (own frame [-0.05, 0.75] x [-0.075, 0.525] x
+    # [-0.05, 0.15] turned 90 degrees and moved by (0.2, -0.1, 0.05))
+    r = run("import", turned, "-o", tmp_path / "imported.json")
+    assert r.returncode == 0, r.stderr
+    look = json.loads((tmp_path / "imported.json").read_text())["camera"]["look_at"]
+    assert look == pytest.approx([0.2 - 0.225, -0.1 + 0.35, 0.05 + 0.05], abs=1e-9)
 
 
 def test_bake_of_a_transformed_volume_writes_the_transform(tmp_path):
