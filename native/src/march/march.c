@@ -299,8 +299,9 @@ void march_scratch_release(march_scratch *sc)
     memset(sc, 0, sizeof *sc);
 }
 
-void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, size_t n,
-                   const float *x, const float *y, const float *z, float *out)
+/* march_density for points in the volume's own frame. */
+static void density_own_frame(const march_ctx *mc, march_scratch *sc, const march_volume *mv,
+                              size_t n, const float *x, const float *y, const float *z, float *out)
 {
     const wisp_volume *v = mv->vol;
     /* Samples are only ever taken on segments inside the volume's box, but a
@@ -308,39 +309,6 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
      * the container's entry face) can land a rounding error outside it and
      * read 0; clamping into the box makes such reads deterministic. */
     aabb b = mv->local;
-    float lx[MARCH_CHUNK], ly[MARCH_CHUNK], lz[MARCH_CHUNK];
-    if (mv->xf) {
-        /* in the volume's own frame, chunk by chunk; a point beyond the
-         * oriented box by more than rounding (a shadow-table node in a
-         * corner of the world box) reads 0, not its face's value */
-        for (size_t i0 = 0; i0 < n; i0 += MARCH_CHUNK) {
-            size_t m = n - i0 < MARCH_CHUNK ? n - i0 : MARCH_CHUNK;
-            vec3 e = v3_scale(v3_sub(b.max, b.min), 1e-4f);
-            size_t k = 0;
-            int idx[MARCH_CHUNK];
-            for (size_t i = 0; i < m; i++) {
-                vec3 q = xform_point(mv->to_local, v3(x[i0 + i], y[i0 + i], z[i0 + i]));
-                if (!(q.x >= b.min.x - e.x && q.x <= b.max.x + e.x && q.y >= b.min.y - e.y &&
-                      q.y <= b.max.y + e.y && q.z >= b.min.z - e.z && q.z <= b.max.z + e.z)) {
-                    out[i0 + i] = 0.0f;
-                    continue;
-                }
-                lx[k] = q.x;
-                ly[k] = q.y;
-                lz[k] = q.z;
-                idx[k++] = (int)i;
-            }
-            float ld[MARCH_CHUNK];
-            march_volume local = *mv;
-            local.xf = 0;
-            if (k)
-                march_density(mc, sc, &local, k, lx, ly, lz, ld);
-            sc->count.density_samples += m - k;
-            for (size_t i = 0; i < k; i++)
-                out[i0 + (size_t)idx[i]] = ld[i];
-        }
-        return;
-    }
     if (mv->cache.node) {
         /* A cache read costs about what the skip test would, so cached
          * volumes are read directly; the cache holds finite values >= 0,
@@ -388,6 +356,43 @@ void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *m
         out[i] = d > 0.0f ? (d < 1e20f ? d : 1e20f) : 0.0f; /* NaN fails d > 0 */
     }
     sc->count.density_samples += n;
+}
+
+void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, size_t n,
+                   const float *x, const float *y, const float *z, float *out)
+{
+    if (!mv->xf) {
+        density_own_frame(mc, sc, mv, n, x, y, z, out);
+        return;
+    }
+    /* in the volume's own frame, chunk by chunk; a point beyond the
+     * oriented box by more than rounding (a shadow-table node in a corner
+     * of the world box) reads 0, not its face's value */
+    const aabb b = mv->local;
+    const vec3 e = v3_scale(v3_sub(b.max, b.min), 1e-4f);
+    float lx[MARCH_CHUNK], ly[MARCH_CHUNK], lz[MARCH_CHUNK], ld[MARCH_CHUNK];
+    int idx[MARCH_CHUNK];
+    for (size_t i0 = 0; i0 < n; i0 += MARCH_CHUNK) {
+        size_t m = n - i0 < MARCH_CHUNK ? n - i0 : MARCH_CHUNK;
+        size_t k = 0;
+        for (size_t i = 0; i < m; i++) {
+            vec3 q = xform_point(mv->to_local, v3(x[i0 + i], y[i0 + i], z[i0 + i]));
+            if (!(q.x >= b.min.x - e.x && q.x <= b.max.x + e.x && q.y >= b.min.y - e.y &&
+                  q.y <= b.max.y + e.y && q.z >= b.min.z - e.z && q.z <= b.max.z + e.z)) {
+                out[i0 + i] = 0.0f;
+                continue;
+            }
+            lx[k] = q.x;
+            ly[k] = q.y;
+            lz[k] = q.z;
+            idx[k++] = (int)i;
+        }
+        if (k)
+            density_own_frame(mc, sc, mv, k, lx, ly, lz, ld);
+        sc->count.density_samples += m - k;
+        for (size_t i = 0; i < k; i++)
+            out[i0 + (size_t)idx[i]] = ld[i];
+    }
 }
 
 size_t march_intervals(const march_ctx *mc, vec3 o, vec3 d, float tmin, float tmax,

@@ -198,7 +198,10 @@ static inline int march_volume_hit(const march_volume *mv, vec3 o, vec3 d, float
  * values become 0, infinities are clamped (nothing non-finite enters the
  * integrals).  Points in empty cells of mv->skip get 0 without a model
  * call (the same value the model would give, march_skip.h).  A volume with
- * a cache reads the cache instead of the model (march_cache.h). */
+ * a cache reads the cache instead of the model (march_cache.h).  The
+ * points are world points; a transformed volume takes them into its own
+ * frame first (where its skip cells and cache lie), and a point beyond its
+ * oriented box by more than 1e-4 of a side reads 0. */
 void march_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, size_t n,
                    const float *x, const float *y, const float *z, float *out);
 
