@@ -104,7 +104,8 @@ static const char *value_of(const char *verb, int argc, char **argv, int *i)
  * name (to rename or unlink).  Returns 0 on success, else errno. */
 static int stage_side_file(const char *side, char **tmp, const char *df3, const char *vname,
                            const char *model, double scale, long bits, long pad,
-                           const size_t dims[3], const double mn[3], const double mx[3], double t)
+                           const size_t dims[3], const double mn[3], const double mx[3], double t,
+                           const wisp_volume *vol)
 {
     size_t tl = strlen(side) + 16;
     *tmp = malloc(tl);
@@ -149,7 +150,20 @@ static int stage_side_file(const char *side, char **tmp, const char *df3, const 
     cli_json_vec3(f, pmn);
     fprintf(f, ", \"max\": ");
     cli_json_vec3(f, pmx);
-    fprintf(f, "}\n}\n");
+    fprintf(f, "}");
+    /* a transformed volume bakes in its own frame: its placement, as the
+     * scene format writes it (world = matrix own) */
+    double m[16], id[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    wisp_volume_get_transform(vol, m);
+    if (memcmp(m, id, sizeof m)) {
+        fprintf(f, ",\n  \"transform\": {\"matrix\": [");
+        for (int i = 0; i < 16; i++) {
+            fprintf(f, i ? (i % 4 ? ", " : ",  ") : "");
+            cli_json_number(f, m[i]);
+        }
+        fprintf(f, "]}");
+    }
+    fprintf(f, "\n}\n");
     int bad = ferror(f) || fflush(f) || fsync(fileno(f));
     int e = bad ? (errno ? errno : EIO) : 0;
     if (fclose(f) && !e)
@@ -387,7 +401,7 @@ int cmd_bake(int argc, char **argv)
         struct stat ost;
         int regular = stat(out, &ost) != 0 || S_ISREG(ost.st_mode);
         int e = !regular ? 0 : stage_side_file(side, &side_tmp, out, vname, wisp_volume_model(vol), used_scale, bits,
-                                pad, dims, bmin, bmax, t);
+                                pad, dims, bmin, bmax, t, vol);
         if (e) {
             cli_error(verb, "%s: cannot write it: %s", side, strerror(e));
             rc = CLI_FAIL;

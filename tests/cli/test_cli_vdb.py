@@ -571,6 +571,14 @@ def test_bake_of_a_transformed_volume_writes_the_transform(tmp_path):
         want = L @ local + np.array([0.3, 0.1, 0])
         got = np.array(g.transform.indexToWorld((i0 + v[0], j0 + v[1], k0 + v[2])))
         assert np.abs(got - want).max() < 2e-7, (v, got, want)
+    # a df3 bake keeps its voxels in the volume's own frame and records the
+    # placement in its side file, as the scene format writes it
+    r = run("bake", sp, "--res", "20,10,8", "-o", tmp_path / "b.df3", "--quiet")
+    assert r.returncode == 0, r.stderr
+    side = json.loads((tmp_path / "b.df3.json").read_text())
+    m = np.array(side["transform"]["matrix"]).reshape(4, 4)
+    assert np.abs(m[:3, :3] - L).max() < 1e-15 and list(m[:3, 3]) == [0.3, 0.1, 0]
+    assert side["bounds"]["min"] == pytest.approx([-0.5, -0.25, -0.2], abs=1e-7)
     # and the file renders where the volume does
     scene = {"image": {"width": 64, "height": 48}, "background": 1, "ambient": 0, "lights": [],
              "camera": {"position": [0.5, -4, 1], "look_at": [0.3, 0.1, 0], "fov": 40},
