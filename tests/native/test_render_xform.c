@@ -136,6 +136,8 @@ static void test_beer_through_placed_boxes(wisp_context *ctx)
 /* A gas volume turned 90 degrees about z, lit by a sun, against the
  * untransformed volume with the camera and the sun turned back by -90
  * degrees: the same picture in the volume's own frame. */
+static const char *shadows_mode = "table";
+
 static void turned_scene(int turned, const char *integrator, unsigned seed)
 {
     /* Rz(-90): (x, y, z) -> (y, -x, z) */
@@ -154,9 +156,10 @@ static void turned_scene(int turned, const char *integrator, unsigned seed)
              "  \"bounds\": {\"min\": [-1,-0.6,-0.8], \"max\": [1,0.6,0.8]}%s,"
              "  \"optics\": {\"scattering\": 0.8, \"absorption\": 0.1}}],"
              " \"march\": {\"integrator\": \"%s\", \"step\": 0.02, \"shadow_step\": 0.04,"
-             "  \"max_bounces\": 4, \"seed\": %u}}",
+             "  \"max_bounces\": 4, \"seed\": %u, \"shadows\": \"%s\"}}",
              cam[0], cam[1], cam[2], sun[0], sun[1], sun[2],
-             turned ? ", \"transform\": {\"rotate\": [0, 0, 90]}" : "", integrator, seed);
+             turned ? ", \"transform\": {\"rotate\": [0, 0, 90]}" : "", integrator, seed,
+             shadows_mode);
 }
 
 static double max_abs(const wisp_image *a, const wisp_image *b)
@@ -180,16 +183,19 @@ static wisp_image *render_json(wisp_context *ctx, int threads)
 
 static void test_turned_equals_camera_turned_back(wisp_context *ctx)
 {
-    const char *integ[2] = {"exact", "pov37"};
-    for (int k = 0; k < 2; k++) {
+    /* shadow tables (world-aligned grids over the world box) and shadow
+     * rays (intervals through the oriented box), both integrators */
+    const char *integ[4] = {"exact", "pov37", "exact", "pov37"};
+    for (int k = 0; k < 4; k++) {
+        shadows_mode = k < 2 ? "table" : "rays";
         turned_scene(1, integ[k], 0);
         wisp_image *a = render_json(ctx, 2);
         turned_scene(0, integ[k], 0);
         wisp_image *b = render_json(ctx, 2);
         if (a && b) {
             double mx = max_abs(a, b), mae = ru_mae(a, b), mean = ru_mean(b);
-            printf("%s: turned vs camera turned back: max %.3g, MAE %.3g (mean %.3f)\n", integ[k],
-                   mx, mae, mean);
+            printf("%s, shadow %s: turned vs camera turned back: max %.3g, MAE %.3g (mean %.3f)\n",
+                   integ[k], shadows_mode, mx, mae, mean);
             /* float error: the ray taken into the volume's frame differs from
              * the turned camera's by rounding (1e-7 relative), which moves
              * samples by ~1e-7 m in a field varying over ~0.1 m */
@@ -200,6 +206,7 @@ static void test_turned_equals_camera_turned_back(wisp_context *ctx)
         wisp_image_destroy(a);
         wisp_image_destroy(b);
     }
+    shadows_mode = "table";
     /* The path integrator: the same random streams in both frames, so the
      * difference is rounding that flips a few decisions; it must be far
      * below the noise itself, measured as the MAE between two seeds. */

@@ -41,3 +41,28 @@ def test_bad_transforms_raise_the_library_message(ctx):
     with pytest.raises(ValueError):
         v.set_transform([1, 0, 0])
     assert v.transform[0] == (1.0, 0.0, 0.0, 0.0)  # unchanged by the refusals
+
+
+def test_bake_keeps_the_transform_and_a_turned_vdb_reads_back(ctx, tmp_path):
+    """A bake of a turned volume carries the volume's matrix; written to
+    .vdb and read back, the grid's frame and placement put every voxel
+    centre where the volume's transform puts it (2e-7 m, float bounds)."""
+    if not wisp.has_openvdb():
+        pytest.skip("built without OpenVDB")
+    v = wisp.Volume("uniform", context=ctx, bounds=((-0.5, -0.3, -0.2), (0.5, 0.3, 0.2)),
+                    transform={"rotate": [0, 30, 60], "translate": [1, 0, 0]})
+    g = wisp.bake_grid(v, 10)
+    assert g.transform == v.transform
+    path = str(tmp_path / "t.vdb")
+    g.write_vdb(path)
+    back = wisp.Grid.read_vdb(path)
+    (mn, mx), m = back.bounds, back.transform
+    h = [(mx[a] - mn[a]) / back.shape[2 - a] for a in range(3)]
+    (omn, omx), om = g.bounds, v.transform
+    oh = [(omx[a] - omn[a]) / g.shape[2 - a] for a in range(3)]
+
+    def centre(bmn, hh, mat, i):
+        p = [bmn[a] + (i[a] + 0.5) * hh[a] for a in range(3)]
+        return [sum(mat[r][c] * p[c] for c in range(3)) + mat[r][3] for r in range(3)]
+    for i in [(0, 0, 0), (9, 5, 3), (4, 2, 1)]:
+        assert centre(mn, h, m, i) == pytest.approx(centre(omn, oh, om, i), abs=2e-7)

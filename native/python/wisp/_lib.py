@@ -197,6 +197,8 @@ _SIGNATURES = {
     "wisp_grid_destroy": (None, [GRID_P]),
     "wisp_grid_dims": (None, [GRID_P, c_size_t * 3]),
     "wisp_grid_bounds": (None, [GRID_P, D3, D3]),
+    "wisp_grid_get_transform": (None, [GRID_P, POINTER(c_double)]),
+    "wisp_grid_set_transform": (ST, [GRID_P, POINTER(c_double)]),
     "wisp_grid_set_bounds": (None, [GRID_P, D3, D3]),
     "wisp_grid_data": (POINTER(c_float), [GRID_P]),
     "wisp_grid_data_const": (POINTER(c_float), [GRID_P]),

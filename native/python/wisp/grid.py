@@ -81,6 +81,21 @@ class Grid(Handle):
         _lib.lib().wisp_grid_set_bounds(self, _lib.D3(*b[0]), _lib.D3(*b[1]))
 
     @property
+    def transform(self):
+        """The 4x4 matrix (rows) placing the bounds in the world: the
+        identity unless a .vdb's transform rotates, shears or mirrors, or
+        the grid is a bake of a transformed volume."""
+        m = (ctypes.c_double * 16)()
+        _lib.lib().wisp_grid_get_transform(self, m)
+        return tuple(tuple(m[4 * r:4 * r + 4]) for r in range(4))
+
+    @transform.setter
+    def transform(self, matrix):
+        flat = [float(x) for row in matrix for x in row] if matrix is not None else None
+        _lib.lib().wisp_grid_set_transform(
+            self, (ctypes.c_double * 16)(*flat) if flat is not None else None)
+
+    @property
     def array(self):
         """A writable (nz, ny, nx) float32 view of the grid's own memory."""
         return np.asarray(_View(self, _lib.lib().wisp_grid_data(self), self.shape))
