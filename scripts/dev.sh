@@ -26,6 +26,7 @@ packages=(
   python3-venv                       # the virtual environment for PyPI's bpy (bpy_venv below)
   libx11-6 libxi6 libxfixes3 libxrender1 libxkbcommon0  # bpy's __init__.so links these (readelf NEEDED)
   libegl1 libgl1 libgl1-mesa-dri     # bpy loads EGL/GL at run time: EEVEE on Mesa's software GL
+  slurmctld slurmd slurm-client munge  # the Slurm tier: a private single-node cluster (SLURM.md); wisp farm slurm submits to it
 )
 
 installed() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }

@@ -16,6 +16,8 @@ int cmd_render(int argc, char **argv);
 int cmd_export_pov(int argc, char **argv);
 int cmd_import(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
+int cmd_farm(int argc, char **argv);
 
 /* Prints "wisp VERB: message" to stderr. */
 void cli_error(const char *verb, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -39,6 +41,34 @@ int cli_output_writable(const char *verb, const char *path);
  * true on Ctrl-C; cli_progress is a wisp_progress_fn that cancels then and
  * draws a progress bar on stderr when it is a terminal (user = verb name, or
  * NULL for no bar). */
+/* Splitting work (cli_frames.c, docs/scale-out.md). */
+#define CLI_MAX_FRAME 99999
+/* "A-B" or "A": 0 <= A <= B <= CLI_MAX_FRAME; else a message, 0. */
+int cli_parse_frames(const char *verb, const char *s, long *a, long *b);
+/* "K/N" for option opt: 1 <= K <= N; else a message, 0. */
+int cli_parse_part(const char *verb, const char *opt, const char *s, long *k, long *n);
+/* Whether the file name (after the last '/') holds a '#'. */
+int cli_has_frame_pattern(const char *path);
+/* pattern with its first run of '#' replaced by frame, zero-padded to the
+ * run's width (a copy of pattern when it has none); free() it. */
+char *cli_frame_path(const char *pattern, long frame);
+/* A frame's time in seconds: frame / fps. */
+double cli_frame_time(long frame, double fps);
+/* FNV-1a 64 of the scene file's bytes and the volume's name; 0 and a
+ * message when the file cannot be read. */
+int cli_scene_fingerprint(const char *verb, const char *scene_path, const char *volume,
+                          uint64_t *out);
+
+/* Writes a baked or merged grid as .df3 (with its side file OUT.df3.json)
+ * or .vdb (cli_grid_out.c); returns a CLI exit code after the messages. */
+typedef struct cli_df3_choice {
+    long bits, pad;
+    double scale; /* 0: the grid's maximum */
+} cli_df3_choice;
+int cli_write_grid(const char *verb, wisp_context *ctx, const wisp_grid *grid, const char *out,
+                   const cli_df3_choice *df3, const char *vname, const char *model, double t,
+                   int quiet);
+
 void cli_install_interrupt(void);
 int cli_interrupted(void);
 bool cli_progress(void *user, double done);

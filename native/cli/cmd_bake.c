@@ -8,8 +8,13 @@
  * the bake writes OUT.df3.json (the side file, docs/povray.md "A hand
  * bake"): the density its largest integer stands for, the voxel counts and
  * padding, and the bounds in wisp's and POV-Ray's axes, which is what
- * povray/wisp.inc's Wisp_Baked_Media_Box needs.  It is staged before the
- * df3 is written and renamed into place after it. */
+ * povray/wisp.inc's Wisp_Baked_Media_Box needs (cli_grid_out.c writes both).
+ *
+ * Split work (docs/scale-out.md): --frames A-B bakes one file per frame at
+ * time frame / fps into an OUT with a #### pattern; --brick K/N bakes only
+ * slab K of N of the grid's z layers into a wisp brick file (OUT.wbrick),
+ * which `wisp merge` joins; --resume skips an output that is already
+ * there and reads back whole. */
 #define _XOPEN_SOURCE 700
 #include <ctype.h>
 #include <errno.h>
@@ -29,7 +34,8 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: wisp bake SCENE.json (--res N[,NY,NZ] | --voxel SIZE) -o OUT.df3|OUT.vdb\n"
             "                 [--volume NAME] [--bits 8|16|32] [--scale S] [--pad N]\n"
-            "                 [--time T] [--threads N] [--quiet]\n"
+            "                 [--time T | --frames A-B [--fps F]] [--brick K/N] [--resume]\n"
+            "                 [--threads N] [--quiet]\n"
             "\n"
             "Bakes a volume's density over its bounds into a grid, sampled at voxel centres.\n"
             "\n"
@@ -42,6 +48,12 @@ static void usage(FILE *f)
             "                   (default: the grid's maximum); larger values clip\n"
             "  --pad N          df3: N zero voxels added on every side (default 0)\n"
             "  --time T         time in seconds passed to the density (default 0)\n"
+            "  --frames A-B     one file per frame A..B at time frame / fps; OUT holds a\n"
+            "                   #### pattern for the frame number (cloud_####.vdb)\n"
+            "  --fps F          frames per second for --frames (default 24)\n"
+            "  --brick K/N      bake only brick K of N (slabs of z layers) into OUT.wbrick,\n"
+            "                   for `wisp merge`; N at most the grid's z voxels\n"
+            "  --resume         skip an output that exists and reads back whole\n"
             "  --threads N      threads (default: all cores); output is the same for any N\n"
             "  --quiet          no progress bar or summary\n"
             "\n"
@@ -100,73 +112,36 @@ static const char *value_of(const char *verb, int argc, char **argv, int *i)
     return argv[++*i];
 }
 
-/* Stages OUT.json's text in a temporary file beside it; *tmp gets its
- * name (to rename or unlink).  Returns 0 on success, else errno. */
-static int stage_side_file(const char *side, char **tmp, const char *df3, const char *vname,
-                           const char *model, double scale, long bits, long pad,
-                           const size_t dims[3], const double mn[3], const double mx[3], double t)
+/* Whether OUT is already a finished output of this task (--resume): a
+ * brick of the same bake, slab and time, or a grid file that reads back. */
+static int already_done(wisp_context *ctx, const char *out, int brick, const wisp_brick_info *want,
+                        int df3)
 {
-    size_t tl = strlen(side) + 16;
-    *tmp = malloc(tl);
-    if (!*tmp)
-        return ENOMEM;
-    snprintf(*tmp, tl, "%s.tmpXXXXXX", side);
-    int fd = mkstemp(*tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(*tmp);
-        *tmp = NULL;
-        return e;
+    if (access(out, F_OK) != 0)
+        return 0;
+    int ok = 0;
+    if (brick) {
+        wisp_brick_info have;
+        ok = wisp_brick_read(ctx, out, &have, NULL) == WISP_STATUS_OK && have.source == want->source &&
+             have.index == want->index && have.count == want->count &&
+             !memcmp(have.dims, want->dims, sizeof have.dims) && have.time == want->time;
+    } else {
+        wisp_grid *g = NULL;
+        ok = (df3 ? wisp_grid_read_df3(ctx, out, &g) : wisp_grid_read_vdb(ctx, out, &g)) == WISP_STATUS_OK;
+        wisp_grid_destroy(g);
     }
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        int e = errno;
-        close(fd);
-        return e;
-    }
-    const char *base = strrchr(df3, '/');
-    base = base ? base + 1 : df3;
-    double pmn[3] = {mn[0], mn[2], mn[1]}, pmx[3] = {mx[0], mx[2], mx[1]};
-    fprintf(f, "{\n  \"comment\": \"wisp bake's record of a df3, which holds no scale or placement "
-               "of its own (docs/povray.md, A hand bake)\",\n  \"df3\": ");
-    cli_json_string(f, base);
-    fprintf(f, ",\n  \"volume\": ");
-    cli_json_string(f, vname);
-    fprintf(f, ",\n  \"model\": ");
-    cli_json_string(f, model);
-    fprintf(f, ",\n  \"time\": ");
-    cli_json_number(f, t);
-    fprintf(f, ",\n  \"scale\": ");
-    cli_json_number(f, scale);
-    fprintf(f, ",\n  \"bits\": %ld,\n  \"voxels\": [%zu, %zu, %zu],\n  \"pad\": %ld,\n"
-               "  \"placement\": \"voxel i's sample at min + (i + 1/2) (max - min) / voxels, "
-               "after pad zero voxels; axes in wisp's order (x, y, z)\",\n  \"bounds\": {\"min\": ",
-            bits, dims[0], dims[1], dims[2], pad);
-    cli_json_vec3(f, mn);
-    fprintf(f, ", \"max\": ");
-    cli_json_vec3(f, mx);
-    fprintf(f, "},\n  \"pov_bounds\": {\"min\": ");
-    cli_json_vec3(f, pmn);
-    fprintf(f, ", \"max\": ");
-    cli_json_vec3(f, pmx);
-    fprintf(f, "}\n}\n");
-    int bad = ferror(f) || fflush(f) || fsync(fileno(f));
-    int e = bad ? (errno ? errno : EIO) : 0;
-    if (fclose(f) && !e)
-        e = errno ? errno : EIO;
-    return e;
+    return ok;
 }
 
 int cmd_bake(int argc, char **argv)
 {
     const char *verb = argv[0];
     const char *scene_path = NULL, *out = NULL, *volume_name = NULL, *res_arg = NULL, *voxel_arg = NULL;
+    const char *frames_arg = NULL, *brick_arg = NULL;
     long res[3] = {0, 0, 0}, bits = 16, pad = 0, threads = 0;
-    double voxel = 0, t = 0, scale = 0;
-    int quiet = 0, have_bits = 0, have_pad = 0, have_scale = 0;
-    char *side = NULL, *side_tmp = NULL; /* OUT.df3.json and its staging file */
-    int side_written = 0;
-    double used_scale = 0;
+    long frame_a = 0, frame_b = 0, brick_k = 0, brick_n = 0;
+    double voxel = 0, t = 0, scale = 0, fps = 24.0;
+    int quiet = 0, have_bits = 0, have_pad = 0, have_scale = 0, have_time = 0, have_fps = 0, resume = 0;
 
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
@@ -175,6 +150,8 @@ int cmd_bake(int argc, char **argv)
             return CLI_OK;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
             quiet = 1;
+        } else if (!strcmp(a, "--resume")) {
+            resume = 1;
         } else if (!strcmp(a, "--res")) {
             if (!(v = value_of(verb, argc, argv, &i)))
                 return CLI_USAGE;
@@ -228,6 +205,27 @@ int cmd_bake(int argc, char **argv)
                 cli_error(verb, "--time %s: expected a time in seconds", v);
                 return CLI_USAGE;
             }
+            have_time = 1;
+        } else if (!strcmp(a, "--frames")) {
+            if (!(v = value_of(verb, argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_frames(verb, v, &frame_a, &frame_b))
+                return CLI_USAGE;
+            frames_arg = v;
+        } else if (!strcmp(a, "--fps")) {
+            if (!(v = value_of(verb, argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_double(v, &fps) || !isfinite(fps) || !(fps > 0) || fps > 1e6) {
+                cli_error(verb, "--fps %s: expected frames per second > 0", v);
+                return CLI_USAGE;
+            }
+            have_fps = 1;
+        } else if (!strcmp(a, "--brick")) {
+            if (!(v = value_of(verb, argc, argv, &i)))
+                return CLI_USAGE;
+            if (!cli_parse_part(verb, "--brick", v, &brick_k, &brick_n))
+                return CLI_USAGE;
+            brick_arg = v;
         } else if (!strcmp(a, "--threads")) {
             if (!(v = value_of(verb, argc, argv, &i)))
                 return CLI_USAGE;
@@ -257,18 +255,41 @@ int cmd_bake(int argc, char **argv)
         cli_error(verb, res_arg ? "give --res or --voxel, not both" : "give the grid size: --res N[,NY,NZ] or --voxel SIZE");
         return CLI_USAGE;
     }
+    int brick = brick_arg != NULL;
     int df3 = cli_has_ext(out, ".df3"), vdb = cli_has_ext(out, ".vdb");
-    if (!df3 && !vdb) {
+    if (brick && !cli_has_ext(out, ".wbrick")) {
+        cli_error(verb, "-o %s: with --brick the output is a brick file ending in .wbrick "
+                        "(wisp merge makes the .vdb or .df3)", out);
+        return CLI_USAGE;
+    }
+    if (!brick && !df3 && !vdb) {
         cli_error(verb, "-o %s: the output must end in .df3 or .vdb", out);
         return CLI_USAGE;
     }
-    if (vdb && (have_bits || have_pad || have_scale)) {
-        cli_error(verb, "--bits, --scale and --pad are for .df3 output; a .vdb holds floats");
+    if ((vdb || brick) && (have_bits || have_pad || have_scale)) {
+        cli_error(verb, "--bits, --scale and --pad are for .df3 output; a .vdb or brick holds floats");
         return CLI_USAGE;
     }
     if (vdb && !wisp_has_openvdb()) {
         cli_error(verb, "-o %s: this wisp was built without OpenVDB; write a .df3 instead", out);
         return CLI_FAIL;
+    }
+    if (frames_arg && have_time) {
+        cli_error(verb, "--time and --frames exclude each other (a frame's time is frame / fps)");
+        return CLI_USAGE;
+    }
+    if (have_fps && !frames_arg) {
+        cli_error(verb, "--fps needs --frames");
+        return CLI_USAGE;
+    }
+    if (cli_has_frame_pattern(out) && !frames_arg) {
+        cli_error(verb, "-o %s: the name has a # frame pattern, but no --frames A-B is given", out);
+        return CLI_USAGE;
+    }
+    if (frames_arg && frame_b > frame_a && !cli_has_frame_pattern(out)) {
+        cli_error(verb, "-o %s: --frames %s writes a file per frame; put a #### frame pattern in the "
+                        "name (cloud_####.vdb)", out, frames_arg);
+        return CLI_USAGE;
     }
 
     wisp_context *ctx = NULL;
@@ -281,6 +302,8 @@ int cmd_bake(int argc, char **argv)
     cli_install_interrupt();
     wisp_scene *scene = NULL;
     wisp_grid *grid = NULL;
+    float *slab = NULL;
+    char *path = NULL;
     wisp_status s = wisp_scene_load(ctx, scene_path, &scene);
     int rc = CLI_OK;
     if (s) {
@@ -331,103 +354,103 @@ int cmd_bake(int argc, char **argv)
         rc = CLI_USAGE;
         goto done;
     }
-
-    double t0 = now_seconds();
-    s = wisp_bake(vol, dims[0], dims[1], dims[2], t, cli_progress, quiet ? NULL : (void *)"bake", &grid);
-    double seconds = now_seconds() - t0;
-    if (s == WISP_STATUS_OUT_OF_MEMORY) {
-        /* The grid the user asked for does not fit: bad input, not a crash. */
-        const char *why = wisp_context_last_error(ctx);
-        if (*why)
-            cli_error(verb, "%s %s: %s", res_arg ? "--res" : "--voxel", res_arg ? res_arg : voxel_arg, why);
-        else
-            cli_error(verb, "%s %s: a %zux%zux%zu grid needs %.1f MiB, more than this machine allows",
-                      res_arg ? "--res" : "--voxel", res_arg ? res_arg : voxel_arg, dims[0], dims[1], dims[2],
-                      (double)bytes / 1048576.0);
-        rc = CLI_USAGE;
-        goto done;
-    }
-    if (s) {
-        rc = cli_status_exit(verb, ctx, s);
-        goto done;
-    }
-    if (cli_interrupted()) {
-        cli_error(verb, "cancelled");
-        rc = CLI_INTERRUPTED;
-        goto done;
-    }
-    if (df3) {
-        wisp_df3_options opt;
-        wisp_df3_options_default(&opt);
-        opt.bits = (int)bits;
-        opt.pad = (int)pad;
-        opt.scale = scale;
-        /* The density value 1 stands for: the library's rule (wisp.h,
-         * wisp_df3_options.scale), the grid's maximum unless given. */
-        used_scale = scale;
-        if (!(used_scale > 0)) {
-            const float *d = wisp_grid_data_const(grid);
-            size_t n = dims[0] * dims[1] * dims[2];
-            float m = 0.0f;
-            for (size_t i = 0; i < n; i++)
-                if (d[i] > m)
-                    m = d[i];
-            used_scale = m > 0.0f ? (double)m : 1.0;
+    wisp_brick_info binfo;
+    memset(&binfo, 0, sizeof binfo);
+    if (brick) {
+        if (wisp_brick_range(ctx, dims[2], (int)brick_k, (int)brick_n, &binfo.z0, &binfo.z1)) {
+            cli_error(verb, "--brick %s: %s", brick_arg, wisp_context_last_error(ctx));
+            rc = CLI_USAGE;
+            goto done;
         }
-        size_t sl = strlen(out) + 6;
-        side = malloc(sl);
-        if (!side) {
+        if (!cli_scene_fingerprint(verb, scene_path, vname, &binfo.source)) {
+            rc = CLI_USAGE;
+            goto done;
+        }
+        binfo.index = (int)brick_k;
+        binfo.count = (int)brick_n;
+        memcpy(binfo.dims, dims, sizeof dims);
+        memcpy(binfo.min, bmin, sizeof bmin);
+        memcpy(binfo.max, bmax, sizeof bmax);
+        snprintf(binfo.volume, sizeof binfo.volume, "%s", vname);
+        snprintf(binfo.model, sizeof binfo.model, "%s", wisp_volume_model(vol));
+        size_t slab_bytes = wisp_grid_byte_size(dims[0], dims[1], binfo.z1 - binfo.z0);
+        slab = slab_bytes ? malloc(slab_bytes) : NULL;
+        if (!slab) {
+            cli_error(verb, "--brick %s: out of memory for a %zux%zux%zu slab", brick_arg, dims[0], dims[1],
+                      binfo.z1 - binfo.z0);
+            rc = CLI_USAGE;
+            goto done;
+        }
+    }
+    cli_df3_choice choice = {bits, pad, scale};
+
+    for (long frame = frames_arg ? frame_a : 0; frame <= (frames_arg ? frame_b : 0); frame++) {
+        double ft = frames_arg ? cli_frame_time(frame, fps) : t;
+        free(path);
+        path = cli_frame_path(out, frame);
+        if (!path) {
             cli_error(verb, "out of memory");
             rc = CLI_FAIL;
             goto done;
         }
-        snprintf(side, sl, "%s.json", out);
-        /* A device or FIFO output (written directly) gets no side file: it
-         * would be a new file beside /dev/stdout. */
-        struct stat ost;
-        int regular = stat(out, &ost) != 0 || S_ISREG(ost.st_mode);
-        int e = !regular ? 0 : stage_side_file(side, &side_tmp, out, vname, wisp_volume_model(vol), used_scale, bits,
-                                pad, dims, bmin, bmax, t);
-        if (e) {
-            cli_error(verb, "%s: cannot write it: %s", side, strerror(e));
-            rc = CLI_FAIL;
+        binfo.time = ft;
+        if (resume && already_done(ctx, path, brick, &binfo, df3)) {
+            if (!quiet)
+                fprintf(stderr, "wisp bake: %s is already done (--resume): skipped\n", path);
+            continue;
+        }
+        double t0 = now_seconds();
+        if (brick)
+            s = wisp_bake_slab(vol, dims[0], dims[1], dims[2], binfo.z0, binfo.z1, ft, cli_progress,
+                               quiet ? NULL : (void *)"bake", slab);
+        else
+            s = wisp_bake(vol, dims[0], dims[1], dims[2], ft, cli_progress, quiet ? NULL : (void *)"bake", &grid);
+        double seconds = now_seconds() - t0;
+        if (s == WISP_STATUS_OUT_OF_MEMORY) {
+            /* The grid the user asked for does not fit: bad input, not a crash. */
+            const char *why = wisp_context_last_error(ctx);
+            if (*why)
+                cli_error(verb, "%s %s: %s", res_arg ? "--res" : "--voxel", res_arg ? res_arg : voxel_arg, why);
+            else
+                cli_error(verb, "%s %s: a %zux%zux%zu grid needs %.1f MiB, more than this machine allows",
+                          res_arg ? "--res" : "--voxel", res_arg ? res_arg : voxel_arg, dims[0], dims[1], dims[2],
+                          (double)bytes / 1048576.0);
+            rc = CLI_USAGE;
             goto done;
         }
-        s = wisp_grid_write_df3(grid, out, &opt);
-    } else {
-        s = wisp_grid_write_vdb(grid, out);
-    }
-    if (s) {
-        /* Writing failed (unwritable folder, full disk): not the input's fault. */
-        rc = cli_status_exit(verb, ctx, s == WISP_STATUS_INVALID_ARGUMENT ? WISP_STATUS_IO : s);
-        goto done;
-    }
-    if (side_tmp) {
-        if (rename(side_tmp, side) != 0) {
-            cli_error(verb, "%s written, but its side file %s is not: %s", out, side, strerror(errno));
-            rc = CLI_FAIL;
+        if (s) {
+            rc = cli_status_exit(verb, ctx, s);
             goto done;
         }
-        free(side_tmp);
-        side_tmp = NULL;
-        side_written = 1;
-    }
-    if (df3 && !quiet)
-        fprintf(stderr, "wisp bake: value 1 = density %.9g (df3 integer %lu)%s%s\n", used_scale,
-                bits == 32 ? 4294967295ul : (1ul << bits) - 1ul,
-                side_written ? "; scale and placement in " : "", side_written ? side : "");
-    if (!quiet) {
-        double nvox = (double)dims[0] * (double)dims[1] * (double)dims[2];
-        fprintf(stderr, "wisp bake: %s (%s) %zux%zux%zu in %.2f s (%.2f Mvoxel/s) -> %s\n", vname,
-                wisp_volume_model(vol), dims[0], dims[1], dims[2], seconds,
-                seconds > 0 ? nvox / seconds / 1e6 : 0.0, out);
+        if (cli_interrupted()) {
+            cli_error(verb, "cancelled");
+            rc = CLI_INTERRUPTED;
+            goto done;
+        }
+        if (brick) {
+            if ((s = wisp_brick_write(ctx, path, &binfo, slab))) {
+                rc = cli_status_exit(verb, ctx, s == WISP_STATUS_INVALID_ARGUMENT ? WISP_STATUS_IO : s);
+                goto done;
+            }
+        } else {
+            rc = cli_write_grid(verb, ctx, grid, path, df3 ? &choice : NULL, vname, wisp_volume_model(vol), ft,
+                                quiet);
+            wisp_grid_destroy(grid);
+            grid = NULL;
+            if (rc != CLI_OK)
+                goto done;
+        }
+        if (!quiet) {
+            size_t nz = brick ? binfo.z1 - binfo.z0 : dims[2];
+            double nvox = (double)dims[0] * (double)dims[1] * (double)nz;
+            fprintf(stderr, "wisp bake: %s (%s) %zux%zux%zu in %.2f s (%.2f Mvoxel/s) -> %s\n", vname,
+                    wisp_volume_model(vol), dims[0], dims[1], nz, seconds,
+                    seconds > 0 ? nvox / seconds / 1e6 : 0.0, path);
+        }
     }
 done:
-    if (side_tmp) {
-        unlink(side_tmp);
-        free(side_tmp);
-    }
-    free(side);
+    free(path);
+    free(slab);
     wisp_grid_destroy(grid);
     wisp_scene_destroy(scene);
     wisp_context_destroy(ctx);

@@ -16,6 +16,8 @@ static const struct verb {
     {"params", cmd_params, "print the density models' parameter tables"},
     {"info", cmd_info, "describe a df3 or vdb file"},
     {"compare", cmd_compare, "compare two images (error metrics, diff image)"},
+    {"merge", cmd_merge, "join the bricks of a split bake into one df3 or vdb"},
+    {"farm", cmd_farm, "split a bake or render into Slurm jobs; status, resubmit"},
 };
 
 static void usage(FILE *f)

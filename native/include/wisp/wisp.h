@@ -374,6 +374,56 @@ WISP_API wisp_status wisp_bake(const wisp_volume *volume, size_t nx, size_t ny, 
 WISP_API wisp_status wisp_bake_into(const wisp_volume *volume, size_t nx, size_t ny, size_t nz,
                                     double t, wisp_progress_fn progress, void *user, float *out);
 
+/* The same for z layers [z0, z1) only (0 <= z0 < z1 <= nz) of the
+ * nx x ny x nz grid, into nx*ny*(z1-z0) caller-owned floats: bit for bit
+ * the values wisp_bake puts in those layers (every voxel is computed from
+ * its indices alone).  A brick of a split bake is such a slab. */
+WISP_API wisp_status wisp_bake_slab(const wisp_volume *volume, size_t nx, size_t ny, size_t nz,
+                                    size_t z0, size_t z1, double t, wisp_progress_fn progress,
+                                    void *user, float *out);
+
+/* A brick: one slab of z layers of a split bake (docs/scale-out.md), as a
+ * wisp brick file holds it. */
+typedef struct wisp_brick_info {
+    uint64_t source;        /* the caller's fingerprint of what was baked (scene and
+                               volume); a merge takes only bricks of one source */
+    int index, count;       /* brick index of count, 1 <= index <= count <= dims[2] */
+    size_t dims[3];         /* the whole grid's voxels */
+    size_t z0, z1;          /* the slab's z layers [z0, z1), as wisp_brick_range gives */
+    double time;            /* the bake's time in seconds */
+    double min[3], max[3];  /* the whole grid's bounds */
+    char volume[64];        /* the volume's name and model (NUL-terminated) */
+    char model[32];
+} wisp_brick_info;
+
+/* Brick index of count of a grid with nz z layers covers layers
+ * [floor((index-1) nz / count), floor(index nz / count)).  Fails with
+ * INVALID_ARGUMENT (message: the allowed range) unless 1 <= count <= nz and
+ * 1 <= index <= count. */
+WISP_API wisp_status wisp_brick_range(wisp_context *ctx, size_t nz, int index, int count,
+                                      size_t *z0, size_t *z1);
+/* Writes a brick file (little-endian header, the slab's floats, a hash of
+ * them) atomically: temporary file, then rename.  data holds
+ * dims[0]*dims[1]*(z1-z0) floats. */
+WISP_API wisp_status wisp_brick_write(wisp_context *ctx, const char *path,
+                                      const wisp_brick_info *info, const float *data);
+/* Reads a brick file: *info its header; *slab (when slab is not NULL; destroy
+ * with wisp_grid_destroy) a dims[0] x dims[1] x (z1-z0) grid with the whole
+ * grid's bounds.  A file that is not a brick, is truncated or overlong,
+ * whose fields are out of range or whose data does not match its hash is
+ * WISP_STATUS_PARSE with a message naming the file; a missing one
+ * WISP_STATUS_IO. */
+WISP_API wisp_status wisp_brick_read(wisp_context *ctx, const char *path, wisp_brick_info *info,
+                                     wisp_grid **slab);
+/* Joins the bricks of one bake, given in any order, into the whole grid
+ * (destroy with wisp_grid_destroy): the same bits and bounds wisp_bake
+ * gives.  WISP_STATUS_PARSE naming the file for a brick that is missing,
+ * given twice, of another bake (source, resolution, count, time, bounds or
+ * volume differ) or unreadable as wisp_brick_read says.  *info (may be NULL)
+ * gets the first brick's header. */
+WISP_API wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t count,
+                                      wisp_brick_info *info, wisp_grid **out);
+
 typedef struct wisp_df3_options {
     int bits;      /* 8, 16 or 32 (default 16) */
     double scale;  /* density that the largest integer stands for; 0 = the grid's max

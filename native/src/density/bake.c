@@ -3,7 +3,9 @@
  * h = (max - min) / n per axis).
  *
  * Determinism: every voxel is computed on its own from its indices, so the
- * grid is the same bits for any thread count.  Threads: one OpenMP region
+ * grid is the same bits for any thread count, and a slab of z layers
+ * (wisp_bake_slab, a brick of docs/scale-out.md) is the same bits as those
+ * layers of the whole grid.  Threads: one OpenMP region
  * in which each thread takes x-rows from a shared counter; the calling
  * thread (and only it) reports progress between its rows and may cancel
  * (STYLE.md 12). */
@@ -54,14 +56,19 @@ static wisp_status bake_checks(const wisp_volume *v, size_t nx, size_t ny, size_
 /* The bake proper; zero_on_cancel clears the caller's buffer so that a
  * cancelled bake_into leaves no half grid (wisp_bake frees its grid
  * instead, which is much faster than touching every page of it). */
-static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
-                            wisp_progress_fn progress, void *user, float *out, int zero_on_cancel)
+static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t nz, size_t z0,
+                            size_t z1, double t, wisp_progress_fn progress, void *user, float *out,
+                            int zero_on_cancel)
 {
     wisp_status s = bake_checks(v, nx, ny, nz, t);
     if (s != WISP_STATUS_OK)
         return s;
+    if (!(z0 < z1 && z1 <= nz))
+        return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "bake: z layers %zu..%zu are not a slab of a grid with %zu layers", z0, z1,
+                         nz);
     size_t bytes;
-    s = grid_check_size(v->ctx, nx, ny, nz, "bake", &bytes);
+    s = grid_check_size(v->ctx, nx, ny, z1 - z0, "bake", &bytes);
     if (s != WISP_STATUS_OK)
         return s;
     if (!out)
@@ -99,7 +106,7 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
      * rows, and a cancel stops every thread before its next rows (a few
      * rows' time: well under a millisecond).  The order of the rows never
      * changes a value. */
-    const size_t rows_total = ny * nz;
+    const size_t rows_total = ny * (z1 - z0);
     const size_t report_rows = ((size_t)1 << 16) / nx > 0 ? ((size_t)1 << 16) / nx : 1;
     const size_t grab = nx >= 256 ? 1 : 256 / nx; /* rows per take: short rows in bunches */
     const float tf = (float)t;
@@ -120,7 +127,7 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
                     break;
                 size_t r1 = r0 + grab < rows_total ? r0 + grab : rows_total;
                 for (size_t row = r0; row < r1; row++) {
-                    size_t j = row % ny, k = row / ny;
+                    size_t j = row % ny, k = z0 + row / ny;
                     float y = (float)(lo[1] + ((double)j + 0.5) * h[1]);
                     float z = (float)(lo[2] + ((double)k + 0.5) * h[2]);
                     bake_row(v, nx, xs, y, z, tf, buf, buf + nx, out + row * nx);
@@ -152,7 +159,13 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
 wisp_status wisp_bake_into(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
                            wisp_progress_fn progress, void *user, float *out)
 {
-    return bake_run(v, nx, ny, nz, t, progress, user, out, 1);
+    return bake_run(v, nx, ny, nz, 0, nz, t, progress, user, out, 1);
+}
+
+wisp_status wisp_bake_slab(const wisp_volume *v, size_t nx, size_t ny, size_t nz, size_t z0,
+                           size_t z1, double t, wisp_progress_fn progress, void *user, float *out)
+{
+    return bake_run(v, nx, ny, nz, z0, z1, t, progress, user, out, 1);
 }
 
 wisp_status wisp_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
@@ -169,7 +182,7 @@ wisp_status wisp_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, dou
     s = grid_alloc(v->ctx, nx, ny, nz, "bake", &g);
     if (s != WISP_STATUS_OK)
         return s;
-    s = bake_run(v, nx, ny, nz, t, progress, user, g->data, 0);
+    s = bake_run(v, nx, ny, nz, 0, nz, t, progress, user, g->data, 0);
     if (s != WISP_STATUS_OK) {
         wisp_grid_destroy(g);
         return s;

@@ -326,6 +326,40 @@ std::string vdb_preflight(const char *path)
 
 
 
+/* OpenVDB's header holds a UUID it draws at random on every write (36
+ * characters after magic, versions and the offsets flag: 21 bytes in).
+ * wisp puts in its place a UUID made from the file's other bytes (two
+ * FNV-1a 64 hashes, formatted as an RFC 9562 version-8 UUID), so the same
+ * grid always gives the same file: a merged split bake equals a single
+ * bake byte for byte, and a re-bake changes no file that did not change.
+ * Readers use the UUID only to tell files apart, which this still does. */
+static void content_uuid(std::string &bytes)
+{
+    const size_t at = 21, len = 36;
+    if (bytes.size() < at + len || bytes[at + 8] != '-' || bytes[at + 13] != '-')
+        return;
+    uint64_t h[2] = {0xcbf29ce484222325ull, 0x84222325cbf29ce4ull};
+    for (size_t i = 0; i < bytes.size(); i++) {
+        if (i >= at && i < at + len)
+            continue;
+        for (int k = 0; k < 2; k++)
+            h[k] = (h[k] ^ (unsigned char)bytes[i]) * 0x100000001b3ull;
+    }
+    unsigned char u[16];
+    for (int i = 0; i < 8; i++) {
+        u[i] = (unsigned char)(h[0] >> (8 * i));
+        u[8 + i] = (unsigned char)(h[1] >> (8 * i));
+    }
+    u[6] = (unsigned char)((u[6] & 0x0f) | 0x80); /* version 8 */
+    u[8] = (unsigned char)((u[8] & 0x3f) | 0x80); /* variant 10 */
+    char text[37];
+    snprintf(text, sizeof text,
+             "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", u[0], u[1],
+             u[2], u[3], u[4], u[5], u[6], u[7], u[8], u[9], u[10], u[11], u[12], u[13], u[14],
+             u[15]);
+    bytes.replace(at, len, text, len);
+}
+
 wisp_status vdb_write(const vdb_host *host, const wisp_grid *grid, const char *path)
 {
     wisp_context *ctx = grid->ctx;
@@ -368,7 +402,8 @@ wisp_status vdb_write(const vdb_host *host, const wisp_grid *grid, const char *p
         MemoryArchive().write_to(mem, grids);
         if (!mem)
             throw std::runtime_error("serialising the grid into memory failed");
-        const std::string bytes = mem.str();
+        std::string bytes = mem.str();
+        content_uuid(bytes);
         errno = 0;
         if (fwrite(bytes.data(), 1, bytes.size(), f.fp) != bytes.size()) {
             int e = errno ? errno : EIO;
