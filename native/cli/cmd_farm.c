@@ -422,6 +422,7 @@ static int write_scripts(const farm *f)
                 "  final=\"$OUT_PRE$num$OUT_POST\"\n"
                 "  for ((b = 1; b <= BRICKS; b++)); do bricks+=(\"$here/bricks/frame_${num}_b${b}of${BRICKS}.wbrick\"); done\n"
                 "  echo \"frame $frame: ${#bricks[@]} bricks -> $final\"\n"
+                "  mkdir -p -- \"$(dirname -- \"$final\")\"\n"
                 "  \"$WISP\" merge --resume --quiet -o \"$final\" \"${bricks[@]}\"\n"
                 "  rm -f -- \"${bricks[@]}\"\n"
                 "}\n"
@@ -450,7 +451,13 @@ static void brick_file(const farm *f, long frame, long brick, char *out, size_t 
     snprintf(out, cap, "%s/bricks/frame_%0*ld_b%ldof%ld.wbrick", f->dir, width, frame, brick, f->bricks);
 }
 
-static int exists(const char *p) { return access(p, F_OK) == 0; }
+/* An output is there when a regular file stands at its name: every file
+ * wisp writes appears whole, by rename. */
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+}
 
 /* Slurm's latest word on each task: state names as Slurm spells them. */
 typedef struct task_state {
@@ -632,20 +639,17 @@ static int submit_missing(const farm *f, int all)
                 ntasks++;
             }
         }
-        if (!queued(&merge[fi])) {
-            list_add(frames, cap, fi);
-            nframes++;
-        }
     }
-    /* A merge still pending behind a failed bake never starts
-     * (afterok): cancel it, the new one replaces it. */
-    if (!all && on_path("scancel")) {
+    /* A merge pending behind a bake with a failed task never starts
+     * (afterok): when bake tasks are resubmitted, the pending merges are
+     * cancelled and submitted again after the new bake. */
+    if (!all && ntasks > 0 && on_path("scancel")) {
         char jobs[PATH_MAX + 16], line[512];
         snprintf(jobs, sizeof jobs, "%s/jobs.txt", f->dir);
         FILE *fp = fopen(jobs, "r");
         while (fp && fgets(line, sizeof line, fp)) {
             char k[16], id[32];
-            if (sscanf(line, "%15s %31s", k, id) == 2 && !strcmp(k, "merge") && nframes > 0) {
+            if (sscanf(line, "%15s %31s", k, id) == 2 && !strcmp(k, "merge")) {
                 char *argv[] = {"scancel", "--state=PENDING", id, NULL};
                 char *o, *e;
                 run(argv, &o, &e);
@@ -655,16 +659,15 @@ static int submit_missing(const farm *f, int all)
         }
         if (fp)
             fclose(fp);
-        if (nframes > 0) {
-            nframes = 0;
-            frames[0] = '\0';
-            for (long fi = 1; fi <= nf; fi++) {
-                frame_file(f, f->frame_a + fi - 1, p, sizeof p);
-                if (!exists(p) && strcmp(merge[fi].state, "RUNNING")) {
-                    list_add(frames, cap, fi);
-                    nframes++;
-                }
-            }
+        for (long fi = 1; fi <= nf; fi++)
+            if (!strcmp(merge[fi].state, "PENDING"))
+                merge[fi].state[0] = '\0';
+    }
+    for (long fi = 1; fi <= nf; fi++) {
+        frame_file(f, f->frame_a + fi - 1, p, sizeof p);
+        if (!exists(p) && !queued(&merge[fi])) {
+            list_add(frames, cap, fi);
+            nframes++;
         }
     }
     if (ntasks == 0 && nframes == 0) {
