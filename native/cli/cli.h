@@ -69,6 +69,14 @@ int cli_write_grid(const char *verb, wisp_context *ctx, const wisp_grid *grid, c
                    const cli_df3_choice *df3, const char *vname, const char *model, double t,
                    int quiet);
 
+/* Tiles of a split render (cli_render_split.c). */
+int cli_tile_source(const char *verb, const char *scene_path, const wisp_render_options *opt, long seed,
+                    uint64_t *out);
+int cli_write_tile(const char *verb, wisp_context *ctx, const wisp_image *img, const char *path, int k, int n,
+                   uint64_t source, double t);
+int cli_merge_tiles(const char *verb, wisp_context *ctx, const char *const *tiles, size_t n, uint64_t source,
+                    wisp_image **out);
+
 void cli_install_interrupt(void);
 int cli_interrupted(void);
 bool cli_progress(void *user, double done);

@@ -43,6 +43,9 @@ static void usage(FILE *f)
             "                        -o OUT_####.vdb|.df3 [--bricks N | --brick-mem MB] [--fps F]\n"
             "                        [--dir JOBDIR] [--partition P] [--time-limit T] [--mem MB]\n"
             "                        [--cpus C] [--volume NAME] [--no-submit]\n"
+            "       wisp farm slurm render SCENE.json --frames A-B -o OUT_####.png|.exr [--tiles N]\n"
+            "                        [--width W] [--height H] [--spp N] [--integrator I] [--seed S]\n"
+            "                        [--dir ...] [--partition ...] (the same job options)\n"
             "       wisp farm slurm status JOBDIR\n"
             "       wisp farm slurm resubmit JOBDIR\n"
             "       wisp farm slurm cancel JOBDIR\n"
@@ -177,6 +180,8 @@ static int run(char *const argv[], char **out, char **err)
 typedef struct farm {
     char dir[PATH_MAX];
     char scene[PATH_MAX], out[PATH_MAX], wisp[PATH_MAX];
+    char kind[8];          /* "bake" or "render" */
+    char render_args[512]; /* render: --width/--height/--spp/... tokens, no quoting needed */
     char grid_opt[16], grid_val[64], volume[128];
     long frame_a, frame_b, bricks, cpus, mem;
     double fps;
@@ -298,6 +303,8 @@ static int write_conf(const farm *f)
     KV("WISP", f->wisp);
     KV("SCENE", f->scene);
     KV("VOLUME", f->volume);
+    KV("KIND", f->kind);
+    KV("RENDER_ARGS", f->render_args);
     KV("GRID_OPT", f->grid_opt);
     KV("GRID_VAL", f->grid_val);
     KV("OUT", f->out);
@@ -345,6 +352,8 @@ static int read_conf(const char *dir, farm *f)
     char v[64];
     int ok = conf_get(buf, "WISP", f->wisp, sizeof f->wisp) && conf_get(buf, "SCENE", f->scene, sizeof f->scene) &&
              conf_get(buf, "OUT", f->out, sizeof f->out) && conf_get(buf, "VOLUME", f->volume, sizeof f->volume) &&
+             conf_get(buf, "KIND", f->kind, sizeof f->kind) &&
+             conf_get(buf, "RENDER_ARGS", f->render_args, sizeof f->render_args) &&
              conf_get(buf, "GRID_OPT", f->grid_opt, sizeof f->grid_opt) &&
              conf_get(buf, "GRID_VAL", f->grid_val, sizeof f->grid_val);
     ok = ok && conf_get(buf, "FRAME_A", v, sizeof v) && cli_parse_int(v, &f->frame_a);
@@ -392,6 +401,18 @@ static int write_scripts(const farm *f)
                 "  final=\"$OUT_PRE$num$OUT_POST\"\n"
                 "  if [ -e \"$final\" ]; then echo \"frame $frame: $final is done; brick $brick skipped\"; return 0; fi\n"
                 "  brickfile=\"$here/bricks/frame_${num}_b${brick}of${BRICKS}.wbrick\"\n"
+                "  if [ \"$KIND\" = render ]; then\n"
+                "    mkdir -p -- \"$(dirname -- \"$final\")\"\n"
+                "    if [ \"$BRICKS\" = 1 ]; then\n"
+                "      echo \"frame $frame -> $final\"\n"
+                "      \"$WISP\" render \"$SCENE\" $RENDER_ARGS --frames \"$frame-$frame\" --fps \"$FPS\" "
+                "--threads \"$CPUS\" --quiet -o \"$final\"; return\n"
+                "    fi\n"
+                "    if [ -e \"$brickfile\" ]; then echo \"frame $frame tile $brick is done\"; return 0; fi\n"
+                "    echo \"frame $frame tile $brick/$BRICKS -> $brickfile\"\n"
+                "    \"$WISP\" render \"$SCENE\" $RENDER_ARGS --frames \"$frame-$frame\" --fps \"$FPS\" "
+                "--tile \"$brick/$BRICKS\" --threads \"$CPUS\" --quiet -o \"$brickfile\"; return\n"
+                "  fi\n"
                 "  rm -f -- \"$brickfile\".tmp.??????  # a killed task's temporary\n"
                 "  echo \"frame $frame brick $brick/$BRICKS -> $brickfile\"\n"
                 "  \"$WISP\" bake \"$SCENE\" ${VOLUME:+--volume \"$VOLUME\"} \"$GRID_OPT\" \"$GRID_VAL\" "
@@ -423,7 +444,12 @@ static int write_scripts(const farm *f)
                 "  for ((b = 1; b <= BRICKS; b++)); do bricks+=(\"$here/bricks/frame_${num}_b${b}of${BRICKS}.wbrick\"); done\n"
                 "  echo \"frame $frame: ${#bricks[@]} bricks -> $final\"\n"
                 "  mkdir -p -- \"$(dirname -- \"$final\")\"\n"
-                "  \"$WISP\" merge --resume --quiet -o \"$final\" \"${bricks[@]}\"\n"
+                "  if [ \"$KIND\" = render ]; then\n"
+                "    [ -e \"$final\" ] || \"$WISP\" render \"$SCENE\" $RENDER_ARGS --frames \"$frame-$frame\" "
+                "--fps \"$FPS\" --quiet --merge-tiles -o \"$final\" \"${bricks[@]}\"\n"
+                "  else\n"
+                "    \"$WISP\" merge --resume --quiet -o \"$final\" \"${bricks[@]}\"\n"
+                "  fi\n"
                 "  rm -f -- \"${bricks[@]}\"\n"
                 "}\n"
                 "mkdir -p \"$here/logs\"\n"
@@ -663,7 +689,7 @@ static int submit_missing(const farm *f, int all)
             if (!strcmp(merge[fi].state, "PENDING"))
                 merge[fi].state[0] = '\0';
     }
-    for (long fi = 1; fi <= nf; fi++) {
+    for (long fi = 1; fi <= nf && !(f->bricks == 1 && !strcmp(f->kind, "render")); fi++) {
         frame_file(f, f->frame_a + fi - 1, p, sizeof p);
         if (!exists(p) && !queued(&merge[fi])) {
             list_add(frames, cap, fi);
@@ -825,10 +851,12 @@ static int self_path(char *out, size_t cap)
     return 1;
 }
 
-static int bake_jobs(int argc, char **argv)
+static int make_jobs(int argc, char **argv, const char *kind)
 {
     farm f;
     memset(&f, 0, sizeof f);
+    int render = !strcmp(kind, "render");
+    snprintf(f.kind, sizeof f.kind, "%s", kind);
     const char *scene = NULL, *out = NULL, *dir = NULL, *frames = NULL, *res = NULL, *voxel = NULL;
     long bricks = 0, brick_mem = 0;
     int submit = 1;
@@ -842,7 +870,9 @@ static int bake_jobs(int argc, char **argv)
                     !strcmp(a, "--res") || !strcmp(a, "--voxel") || !strcmp(a, "--bricks") ||
                     !strcmp(a, "--brick-mem") || !strcmp(a, "--fps") || !strcmp(a, "--partition") ||
                     !strcmp(a, "--time-limit") || !strcmp(a, "--mem") || !strcmp(a, "--cpus") ||
-                    !strcmp(a, "--volume");
+                    !strcmp(a, "--volume") || !strcmp(a, "--tiles") || !strcmp(a, "--width") ||
+                    !strcmp(a, "--height") || !strcmp(a, "--spp") || !strcmp(a, "--integrator") ||
+                    !strcmp(a, "--seed");
         if (takes && !v) {
             cli_error(VERB, "%s needs a value (see wisp farm --help)", a);
             return CLI_USAGE;
@@ -863,6 +893,27 @@ static int bake_jobs(int argc, char **argv)
             res = v;
         } else if (!strcmp(a, "--voxel")) {
             voxel = v;
+        } else if (render && (!strcmp(a, "--width") || !strcmp(a, "--height") || !strcmp(a, "--spp") ||
+                              !strcmp(a, "--seed") || !strcmp(a, "--integrator"))) {
+            /* Passed on to wisp render, which checks the values; only words
+             * that need no quoting in the job files. */
+            if (!*v || strspn(v, "abcdefghijklmnopqrstuvwxyz0123456789") != strlen(v) ||
+                strlen(f.render_args) + strlen(a) + strlen(v) + 3 >= sizeof f.render_args) {
+                cli_error(VERB, "%s '%s': expected a number or a word", a, v);
+                return CLI_USAGE;
+            }
+            size_t l = strlen(f.render_args);
+            snprintf(f.render_args + l, sizeof f.render_args - l, "%s%s %s", l ? " " : "", a, v);
+        } else if (render && !strcmp(a, "--tiles")) {
+            long n;
+            if (!cli_parse_int(v, &n) || n < 1 || n > 65536) {
+                cli_error(VERB, "--tiles %s: expected a whole number 1..65536", v);
+                return CLI_USAGE;
+            }
+            bricks = n;
+        } else if (!render && !strcmp(a, "--tiles")) {
+            cli_error(VERB, "--tiles is for a render; a bake splits into --bricks");
+            return CLI_USAGE;
         } else if (!strcmp(a, "--volume")) {
             snprintf(f.volume, sizeof f.volume, "%s", v);
         } else if (!strcmp(a, "--bricks") || !strcmp(a, "--brick-mem") || !strcmp(a, "--mem") ||
@@ -902,6 +953,18 @@ static int bake_jobs(int argc, char **argv)
             scene = a;
         }
     }
+    if (render && (res || voxel)) {
+        cli_error(VERB, "--res and --voxel are for a bake; a render's size is --width and --height");
+        return CLI_USAGE;
+    }
+    if (render && scene && out && frames) {
+        if (!cli_has_frame_pattern(out) ||
+            (!cli_has_ext(out, ".png") && !cli_has_ext(out, ".exr") && !cli_has_ext(out, ".pfm"))) {
+            cli_error(VERB, "-o %s: expected a .png, .exr or .pfm name with a #### frame pattern", out);
+            return CLI_USAGE;
+        }
+        res = "1"; /* no grid: the checks below see a size */
+    }
     if (!scene || !out || !frames || !res == !voxel) {
         cli_error(VERB, "%s", !scene ? "which scene? (see wisp farm --help)"
                               : !out ? "no output: give -o OUT_####.vdb"
@@ -909,7 +972,7 @@ static int bake_jobs(int argc, char **argv)
                                         : "give the grid size: --res N[,NY,NZ] or --voxel SIZE (one of them)");
         return CLI_USAGE;
     }
-    if (!cli_has_frame_pattern(out) || (!cli_has_ext(out, ".vdb") && !cli_has_ext(out, ".df3"))) {
+    if (!render && (!cli_has_frame_pattern(out) || (!cli_has_ext(out, ".vdb") && !cli_has_ext(out, ".df3")))) {
         cli_error(VERB, "-o %s: expected a .vdb or .df3 name with a #### frame pattern (cloud_####.vdb)", out);
         return CLI_USAGE;
     }
@@ -917,8 +980,14 @@ static int bake_jobs(int argc, char **argv)
         cli_error(VERB, "%s: cannot read the scene: %s", scene, strerror(errno));
         return CLI_USAGE;
     }
-    snprintf(f.grid_opt, sizeof f.grid_opt, "%s", res ? "--res" : "--voxel");
-    snprintf(f.grid_val, sizeof f.grid_val, "%s", res ? res : voxel);
+    if (!render) {
+        snprintf(f.grid_opt, sizeof f.grid_opt, "%s", res ? "--res" : "--voxel");
+        snprintf(f.grid_val, sizeof f.grid_val, "%s", res ? res : voxel);
+    } else {
+        res = NULL;
+        if (bricks == 0)
+            bricks = 1;
+    }
     if (!absolute(VERB, scene, f.scene, sizeof f.scene) || !absolute(VERB, out, f.out, sizeof f.out))
         return CLI_USAGE;
     if (!self_path(f.wisp, sizeof f.wisp)) {
@@ -957,7 +1026,7 @@ static int bake_jobs(int argc, char **argv)
         if (nz && bricks > nz)
             bricks = nz;
     }
-    if (nz && bricks > nz) {
+    if (!render && nz && bricks > nz) {
         cli_error(VERB, "--bricks %ld: the grid has %ld z layers, so at most %ld bricks", bricks, nz, nz);
         return CLI_USAGE;
     }
@@ -978,8 +1047,8 @@ static int bake_jobs(int argc, char **argv)
         cli_error(VERB, "%s: cannot write the job files: %s", f.dir, strerror(e));
         return CLI_USAGE;
     }
-    printf("job files: %s/bake.sh (%ld tasks: %ld frames x %ld bricks), %s/merge.sh (%ld frames)\n", f.dir,
-           tasks_of(&f), frames_of(&f), f.bricks, f.dir, frames_of(&f));
+    printf("job files: %s/bake.sh (%ld tasks: %ld frames x %ld %s), %s/merge.sh (%ld frames)\n", f.dir,
+           tasks_of(&f), frames_of(&f), f.bricks, render ? "tiles" : "bricks", f.dir, frames_of(&f));
     if (!submit) {
         printf("not submitted: sbatch %s/bake.sh, then sbatch --dependency=afterok:ID %s/merge.sh\n", f.dir,
                f.dir);
@@ -995,12 +1064,12 @@ int cmd_farm(int argc, char **argv)
         return CLI_OK;
     }
     if (argc < 3 || strcmp(argv[1], "slurm")) {
-        cli_error(VERB, "expected: wisp farm slurm bake|status|resubmit|cancel ... (see wisp farm --help)");
+        cli_error(VERB, "expected: wisp farm slurm bake|render|status|resubmit|cancel ... (see wisp farm --help)");
         return CLI_USAGE;
     }
     const char *sub = argv[2];
-    if (!strcmp(sub, "bake"))
-        return bake_jobs(argc - 3, argv + 3);
+    if (!strcmp(sub, "bake") || !strcmp(sub, "render"))
+        return make_jobs(argc - 3, argv + 3, sub);
     if (!strcmp(sub, "status") || !strcmp(sub, "resubmit") || !strcmp(sub, "cancel")) {
         if (argc != 4) {
             cli_error(VERB, "wisp farm slurm %s JOBDIR: one job folder", sub);
@@ -1011,6 +1080,6 @@ int cmd_farm(int argc, char **argv)
             return CLI_USAGE;
         return !strcmp(sub, "status") ? status(&f) : !strcmp(sub, "cancel") ? cancel(&f) : submit_missing(&f, 0);
     }
-    cli_error(VERB, "unknown farm command '%s' (bake, status, resubmit, cancel)", sub);
+    cli_error(VERB, "unknown farm command '%s' (bake, render, status, resubmit, cancel)", sub);
     return CLI_USAGE;
 }

@@ -5,6 +5,7 @@
  * written is bad input (exit 2) found at once. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
@@ -16,6 +17,11 @@ static void usage(FILE *to)
             "usage: wisp render SCENE.json -o OUT.(png|exr|pfm) [--width W] [--height H] [--spp N]\n"
             "                   [--threads N] [--integrator exact|pov37|path] [--linear] [--bits 8|16|32]\n"
             "                   [--exposure EV] [--view standard|filmic] [--seed S] [--time T] [--quiet]\n"
+            "                   [--frames A-B [--fps F]] [--tile K/N | --merge-tiles TILE.wbrick...]\n"
+            "  --frames A-B: one image per frame at time frame / fps (default 24 fps); OUT\n"
+            "  holds a #### frame pattern.  --tile K/N renders only band K of N of the rows\n"
+            "  into OUT.wbrick; --merge-tiles joins the tiles (any order) into OUT, byte for\n"
+            "  byte the single render (docs/scale-out.md).\n"
             "  PNG is 8-bit through the view (default standard: sRGB) after the exposure\n"
             "  (default 0; both also from the scene's \"image\"), 16-bit with --bits 16,\n"
             "  linear with --linear; EXR is linear half (--bits 16, default) or float\n"
@@ -51,8 +57,17 @@ int cmd_render(int argc, char **argv)
     int linear = 0, quiet = 0;
     int have_exposure = 0, have_view = 0;
     long seed = -1; /* -1: the scene's march.seed */
-    double exposure = 0.0;
+    double exposure = 0.0, fps = 24.0;
     wisp_view view = WISP_VIEW_STANDARD;
+    const char *frames_arg = NULL, *tile_arg = NULL;
+    long frame_a = 0, frame_b = 0, tile_k = 0, tile_n = 0;
+    int merge_tiles = 0, have_time = 0, have_fps = 0;
+    const char **tiles = calloc((size_t)argc, sizeof *tiles);
+    size_t ntiles = 0;
+    if (!tiles) {
+        cli_error("render", "out of memory");
+        return CLI_FAIL;
+    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         long v;
@@ -137,7 +152,27 @@ int cmd_render(int argc, char **argv)
                 cli_error("render", "--time needs a number of seconds");
                 return CLI_USAGE;
             }
+            have_time = 1;
             i++;
+        } else if (!strcmp(a, "--frames")) {
+            if (!val || !cli_parse_frames("render", val, &frame_a, &frame_b))
+                return CLI_USAGE;
+            frames_arg = val;
+            i++;
+        } else if (!strcmp(a, "--fps")) {
+            if (!val || !cli_parse_double(val, &fps) || !(fps > 0) || fps > 1e6) {
+                cli_error("render", "--fps: \"%s\" is not frames per second > 0", val ? val : "");
+                return CLI_USAGE;
+            }
+            have_fps = 1;
+            i++;
+        } else if (!strcmp(a, "--tile")) {
+            if (!val || !cli_parse_part("render", "--tile", val, &tile_k, &tile_n))
+                return CLI_USAGE;
+            tile_arg = val;
+            i++;
+        } else if (!strcmp(a, "--merge-tiles")) {
+            merge_tiles = 1;
         } else if (!strcmp(a, "--linear")) {
             linear = 1;
         } else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
@@ -148,6 +183,8 @@ int cmd_render(int argc, char **argv)
             return CLI_USAGE;
         } else if (!scene_path) {
             scene_path = a;
+        } else if (merge_tiles) {
+            tiles[ntiles++] = a;
         } else {
             cli_error("render", "unexpected argument \"%s\" (one scene file only)", a);
             return CLI_USAGE;
@@ -158,7 +195,37 @@ int cmd_render(int argc, char **argv)
         usage(stderr);
         return CLI_USAGE;
     }
-    const char *ext = extension(out_path);
+    if (frames_arg && have_time) {
+        cli_error("render", "--time and --frames exclude each other (a frame's time is frame / fps)");
+        return CLI_USAGE;
+    }
+    if (have_fps && !frames_arg) {
+        cli_error("render", "--fps needs --frames");
+        return CLI_USAGE;
+    }
+    if (cli_has_frame_pattern(out_path) && !frames_arg) {
+        cli_error("render", "%s: the name has a # frame pattern, but no --frames A-B is given", out_path);
+        return CLI_USAGE;
+    }
+    if (frames_arg && frame_b > frame_a && !cli_has_frame_pattern(out_path)) {
+        cli_error("render", "%s: --frames writes an image per frame: put a #### frame pattern in the name",
+                  out_path);
+        return CLI_USAGE;
+    }
+    if (tile_arg && merge_tiles) {
+        cli_error("render", "--tile renders one tile, --merge-tiles joins them: not both");
+        return CLI_USAGE;
+    }
+    if (merge_tiles && (ntiles == 0 || (frames_arg && frame_b > frame_a))) {
+        cli_error("render", ntiles ? "--merge-tiles joins the tiles of one frame" : "--merge-tiles: no tiles given");
+        return CLI_USAGE;
+    }
+    if (tile_arg && !cli_has_ext(out_path, ".wbrick")) {
+        cli_error("render", "%s: with --tile the output is a tile file ending in .wbrick (--merge-tiles "
+                            "makes the image)", out_path);
+        return CLI_USAGE;
+    }
+    const char *ext = tile_arg ? "pfm" : extension(out_path);
     int pfm = !strcasecmp(ext, "pfm"), exr = !strcasecmp(ext, "exr");
     if (!pfm && !exr && strcasecmp(ext, "png")) {
         cli_error("render", "%s: the output must end in .png, .exr or .pfm", out_path);
@@ -219,24 +286,62 @@ int cmd_render(int argc, char **argv)
     }
     wisp_image *img = NULL;
     wisp_render_stats stats;
-    s = wisp_render_with_stats(scene, &opt, cli_progress, quiet ? NULL : (void *)"render", &img,
-                               &stats);
+    int rc = CLI_OK;
+    char *frame_path = NULL;
+    for (long frame = frames_arg ? frame_a : 0; rc == CLI_OK && frame <= (frames_arg ? frame_b : 0); frame++) {
+    free(frame_path);
+    frame_path = cli_frame_path(out_path, frame);
+    const char *out_file = frame_path ? frame_path : out_path;
+    if (frames_arg)
+        opt.time = cli_frame_time(frame, fps);
+    wisp_image_destroy(img);
+    img = NULL;
+    memset(&stats, 0, sizeof stats);
+    uint64_t source = 0;
+    if ((tile_arg || merge_tiles) && !cli_tile_source("render", scene_path, &opt, seed, &source)) {
+        rc = CLI_USAGE;
+        break;
+    }
+    if (merge_tiles) {
+        rc = cli_merge_tiles("render", ctx, tiles, ntiles, source, &img);
+        if (rc != CLI_OK)
+            break;
+        s = WISP_STATUS_OK;
+    } else if (tile_arg) {
+        int w, h;
+        wisp_scene_image_size(scene, &w, &h);
+        h = opt.height ? opt.height : h;
+        size_t r0, r1;
+        if (wisp_brick_range(ctx, (size_t)h, (int)tile_k, (int)tile_n, &r0, &r1)) {
+            cli_error("render", "--tile %s: %s", tile_arg, wisp_context_last_error(ctx));
+            rc = CLI_USAGE;
+            break;
+        }
+        s = wisp_render_rows(scene, &opt, (int)r0, (int)r1, cli_progress, quiet ? NULL : (void *)"render", &img,
+                             &stats);
+    } else {
+        s = wisp_render_with_stats(scene, &opt, cli_progress, quiet ? NULL : (void *)"render", &img,
+                                   &stats);
+    }
     if (s == WISP_STATUS_OK && cli_interrupted())
         s = WISP_STATUS_CANCELLED;
-    if (s == WISP_STATUS_OK && pfm) {
-        s = wisp_image_write_pfm(img, out_path);
+    if (s == WISP_STATUS_OK && tile_arg) {
+        rc = cli_write_tile("render", ctx, img, out_file, (int)tile_k, (int)tile_n, source, opt.time);
+        if (rc != CLI_OK)
+            break;
+    } else if (s == WISP_STATUS_OK && pfm) {
+        s = wisp_image_write_pfm(img, out_file);
     } else if (s == WISP_STATUS_OK && exr) {
-        s = wisp_image_write_exr(img, out_path, (int)bits);
+        s = wisp_image_write_exr(img, out_file, (int)bits);
     } else if (s == WISP_STATUS_OK) {
         /* the options win over the scene's "image"; --linear is no view */
         double scene_exposure;
         wisp_view scene_view;
         wisp_scene_image_view(scene, &scene_exposure, &scene_view);
-        s = wisp_image_write_png_view(img, out_path, (int)bits,
+        s = wisp_image_write_png_view(img, out_file, (int)bits,
                                       have_exposure ? exposure : scene_exposure,
                                       linear ? WISP_VIEW_LINEAR : have_view ? view : scene_view);
     }
-    int rc = CLI_OK;
     if (s != WISP_STATUS_OK) {
         rc = cli_status_exit("render", ctx, s);
         if (s == WISP_STATUS_IO)
@@ -246,11 +351,14 @@ int cmd_render(int argc, char **argv)
         fprintf(stderr,
                 "wisp render: %s: %dx%d, %d thread%s, %.2f s, %llu camera rays, %llu shadow rays, "
                 "%.3g density samples/s\n",
-                out_path, wisp_image_width(img), wisp_image_height(img), wisp_context_threads(ctx),
+                out_file, wisp_image_width(img), wisp_image_height(img), wisp_context_threads(ctx),
                 wisp_context_threads(ctx) == 1 ? "" : "s", stats.seconds,
                 (unsigned long long)stats.camera_rays, (unsigned long long)stats.shadow_rays,
                 (double)stats.density_samples / sec);
     }
+    }
+    free(frame_path);
+    free(tiles);
     wisp_image_destroy(img);
     wisp_scene_destroy(scene);
     wisp_context_destroy(ctx);

@@ -209,3 +209,33 @@ def test_sbatch_failing_passes_its_message_on(slurm, tmp_path):
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert "sbatch" in r.stderr and "partition" in r.stderr.lower(), r.stderr
     assert not (tmp_path / "out").exists()
+
+
+SIZE = ["--width", "160", "--height", "90"]
+
+
+def test_render_split_by_frame_and_by_tile_is_byte_identical(slurm, tmp_path):
+    ref = tmp_path / "ref"
+    ref.mkdir()
+    wisp("render", SCENE, *SIZE, "--frames", "1-6", "-o", ref / "frame_####.png", "--quiet")
+    # Six frames, one task each (no merge job).
+    out, jobs = tmp_path / "frames", tmp_path / "jobs_frames"
+    r = wisp("farm", "slurm", "render", SCENE, *SIZE, "--frames", "1-6", "--cpus", 1,
+             "-o", out / "frame_####.png", "--dir", jobs, env=slurm.env)
+    ids = job_ids(r.stdout)
+    assert "bake" in ids and "merge" not in ids, r.stdout
+    # One frame in four tiles, joined by the merge job.
+    out4, jobs4 = tmp_path / "tiles", tmp_path / "jobs_tiles"
+    r = wisp("farm", "slurm", "render", SCENE, *SIZE, "--frames", "4-4", "--tiles", 4, "--cpus", 1,
+             "-o", out4 / "frame_####.png", "--dir", jobs4, env=slurm.env)
+    ids4 = job_ids(r.stdout)
+    assert "4 tasks" in r.stdout and "merge" in ids4, r.stdout
+    assert slurm.wait_idle(300), slurm.jobs_active()
+    assert all(s == ("COMPLETED", "0:0") for s in slurm.job_states(ids["bake"]).values())
+    assert sorted(slurm.job_states(ids4["bake"])) == [1, 2, 3, 4]
+    frames = [open(ref / ("frame_%04d.png" % f), "rb").read() for f in range(1, 7)]
+    assert len(set(frames)) == 6  # the cloud drifts: six different pictures
+    for f in range(1, 7):
+        assert open(out / ("frame_%04d.png" % f), "rb").read() == frames[f - 1], "frame %d" % f
+    assert open(out4 / "frame_0004.png", "rb").read() == frames[3]
+    assert os.listdir(jobs4 / "bricks") == [] and temporaries(out, out4, jobs, jobs4) == []

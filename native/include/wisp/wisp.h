@@ -689,6 +689,14 @@ typedef struct wisp_render_stats {
 WISP_API wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,
                                             wisp_progress_fn progress, void *user, wisp_image **out,
                                             wisp_render_stats *stats);
+/* wisp_render_with_stats for rows [row0, row1) of the image only (row1
+ * above the height means the height): those rows are bit for bit the
+ * whole render's (a pixel depends on its indices alone), the others black.
+ * A tile of a split render (docs/scale-out.md) is such a band.
+ * INVALID_ARGUMENT unless 0 <= row0 < min(row1, height). */
+WISP_API wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options *opt,
+                                      int row0, int row1, wisp_progress_fn progress, void *user,
+                                      wisp_image **out, wisp_render_stats *stats);
 
 /* ------------------------------------------------------------------------ */
 /* POV-Ray export (layer 7)                                                  */

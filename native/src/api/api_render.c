@@ -1,6 +1,7 @@
 /* api_render.c: the API boundary of rendering: checks the scene handle and
  * the overrides, resolves them against the scene's settings, and calls the
  * image loop. */
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -20,9 +21,9 @@ void wisp_render_options_default(wisp_render_options *opt)
     opt->integrator = WISP_INTEGRATOR_SCENE;
 }
 
-wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,
-                                   wisp_progress_fn progress, void *user, wisp_image **out,
-                                   wisp_render_stats *stats)
+wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options *opt, int row0,
+                             int row1, wisp_progress_fn progress, void *user, wisp_image **out,
+                             wisp_render_stats *stats)
 {
     if (stats)
         memset(stats, 0, sizeof *stats);
@@ -61,7 +62,19 @@ wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_op
                                                                      : scene->march.integrator;
     if (integ != WISP_INTEGRATOR_POV37 && integ != WISP_INTEGRATOR_PATH)
         integ = WISP_INTEGRATOR_EXACT;
-    return render_run(scene, w, h, spp, integ, opt->time, progress, user, out, stats);
+    if (row1 > h)
+        row1 = h;
+    if (row0 < 0 || row0 >= row1)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "render: rows %d..%d are not a band of a %d-row image", row0, row1, h);
+    return render_run(scene, w, h, spp, integ, opt->time, row0, row1, progress, user, out, stats);
+}
+
+wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,
+                                   wisp_progress_fn progress, void *user, wisp_image **out,
+                                   wisp_render_stats *stats)
+{
+    return wisp_render_rows(scene, opt, 0, INT_MAX, progress, user, out, stats);
 }
 
 wisp_status wisp_render(const wisp_scene *scene, const wisp_render_options *opt,

@@ -56,11 +56,16 @@ static int render_poll_cancel(render_poll *p)
 }
 
 static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig *rig,
-                        wisp_image *im, int spp, long tile, int tiles_x, render_poll *poll)
+                        wisp_image *im, int spp, long tile, int tiles_x, int row0, int row1,
+                        render_poll *poll)
 {
     int x0 = (int)(tile % tiles_x) * RENDER_TILE, y0 = (int)(tile / tiles_x) * RENDER_TILE;
     int x1 = x0 + RENDER_TILE < im->width ? x0 + RENDER_TILE : im->width;
     int y1 = y0 + RENDER_TILE < im->height ? y0 + RENDER_TILE : im->height;
+    if (y0 < row0)
+        y0 = row0;
+    if (y1 > row1)
+        y1 = row1;
     for (int j = y0; j < y1; j++) {
         for (int i = x0; i < x1; i++) {
             vec3 sum = v3(0, 0, 0);
@@ -95,8 +100,9 @@ static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig
 }
 
 wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
-                       wisp_integrator integrator, double time, wisp_progress_fn progress,
-                       void *user, wisp_image **out, wisp_render_stats *stats)
+                       wisp_integrator integrator, double time, int row0, int row1,
+                       wisp_progress_fn progress, void *user, wisp_image **out,
+                       wisp_render_stats *stats)
 {
     wisp_context *ctx = scene->ctx;
     double t_start = omp_get_wtime();
@@ -168,9 +174,12 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         mc.shadow_user = &tables;
     }
 
+    /* Only the tiles that hold rows [row0, row1); a pixel's value depends
+     * on its indices alone, so a band is those rows of the whole image. */
     int tiles_x = (width + RENDER_TILE - 1) / RENDER_TILE;
-    int tiles_y = (height + RENDER_TILE - 1) / RENDER_TILE;
-    long ntiles = (long)tiles_x * tiles_y;
+    int tile_row0 = row0 / RENDER_TILE, tile_row1 = (row1 + RENDER_TILE - 1) / RENDER_TILE;
+    long tile0 = (long)tile_row0 * tiles_x;
+    long ntiles = (long)(tile_row1 - tile_row0) * tiles_x;
     atomic_long done = 0;
     atomic_int cancel = 0;
     if (progress && !progress(user, 0.0))
@@ -185,7 +194,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         for (long tile = 0; tile < ntiles; tile++) {
             if (atomic_load(&cancel))
                 continue;
-            render_tile(&mc, sc, &rig, im, spp, tile, tiles_x, &poll);
+            render_tile(&mc, sc, &rig, im, spp, tile0 + tile, tiles_x, row0, row1, &poll);
             long d = atomic_fetch_add(&done, 1) + 1;
             if (tid == 0 && progress && d < ntiles && !progress(user, (double)d / (double)ntiles))
                 atomic_store(&cancel, 1);
@@ -208,7 +217,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         return wisp_fail(ctx, WISP_STATUS_CANCELLED, "render: cancelled");
     }
     if (stats) {
-        stats->camera_rays = (uint64_t)width * (uint64_t)height * (uint64_t)spp;
+        stats->camera_rays = (uint64_t)width * (uint64_t)(row1 - row0) * (uint64_t)spp;
         stats->shadow_rays = shadow_rays;
         stats->density_samples = density;
         stats->seconds = omp_get_wtime() - t_start;

@@ -9,10 +9,12 @@
 #define RENDER_TILE 16
 
 /* Renders scene with resolved settings (width, height, spp > 0, integrator
- * EXACT or POV37).  Inner function: arguments are valid (api_render.c checks
- * them). */
+ * EXACT or POV37), only rows [row0, row1) (0 <= row0 < row1 <= height; the
+ * other rows stay black).  Inner function: arguments are valid
+ * (api_render.c checks them). */
 wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
-                       wisp_integrator integrator, double time, wisp_progress_fn progress,
-                       void *user, wisp_image **out, wisp_render_stats *stats);
+                       wisp_integrator integrator, double time, int row0, int row1,
+                       wisp_progress_fn progress, void *user, wisp_image **out,
+                       wisp_render_stats *stats);
 
 #endif
