@@ -413,6 +413,13 @@ static int write_scripts(const farm *f)
                 "    \"$WISP\" render \"$SCENE\" $RENDER_ARGS --frames \"$frame-$frame\" --fps \"$FPS\" "
                 "--tile \"$brick/$BRICKS\" --threads \"$CPUS\" --quiet -o \"$brickfile\"; return\n"
                 "  fi\n"
+                "  if [ \"$BRICKS\" = 1 ]; then  # one brick: the task writes the frame itself\n"
+                "    mkdir -p -- \"$(dirname -- \"$final\")\"\n"
+                "    rm -f -- \"$final\".tmp.??????\n"
+                "    echo \"frame $frame -> $final\"\n"
+                "    \"$WISP\" bake \"$SCENE\" ${VOLUME:+--volume \"$VOLUME\"} \"$GRID_OPT\" \"$GRID_VAL\" "
+                "--frames \"$frame-$frame\" --fps \"$FPS\" --resume --threads \"$CPUS\" --quiet -o \"$final\"; return\n"
+                "  fi\n"
                 "  rm -f -- \"$brickfile\".tmp.??????  # a killed task's temporary\n"
                 "  echo \"frame $frame brick $brick/$BRICKS -> $brickfile\"\n"
                 "  \"$WISP\" bake \"$SCENE\" ${VOLUME:+--volume \"$VOLUME\"} \"$GRID_OPT\" \"$GRID_VAL\" "
@@ -689,7 +696,8 @@ static int submit_missing(const farm *f, int all)
             if (!strcmp(merge[fi].state, "PENDING"))
                 merge[fi].state[0] = '\0';
     }
-    for (long fi = 1; fi <= nf && !(f->bricks == 1 && !strcmp(f->kind, "render")); fi++) {
+    /* One brick or tile per frame: the task writes the frame itself, no merge. */
+    for (long fi = 1; fi <= nf && f->bricks > 1; fi++) {
         frame_file(f, f->frame_a + fi - 1, p, sizeof p);
         if (!exists(p) && !queued(&merge[fi])) {
             list_add(frames, cap, fi);
@@ -1032,6 +1040,13 @@ static int make_jobs(int argc, char **argv, const char *kind)
     }
     f.bricks = bricks;
     char sub[PATH_MAX + 16];
+    /* The job folder and its parents, as mkdir -p. */
+    for (char *p = f.dir + 1; *p; p++)
+        if (*p == '/') {
+            *p = '\0';
+            mkdir(f.dir, 0755);
+            *p = '/';
+        }
     if (mkdir(f.dir, 0755) != 0 && errno != EEXIST) {
         cli_error(VERB, "--dir %s: cannot make the job folder: %s", f.dir, strerror(errno));
         return CLI_USAGE;
@@ -1050,8 +1065,12 @@ static int make_jobs(int argc, char **argv, const char *kind)
     printf("job files: %s/bake.sh (%ld tasks: %ld frames x %ld %s), %s/merge.sh (%ld frames)\n", f.dir,
            tasks_of(&f), frames_of(&f), f.bricks, render ? "tiles" : "bricks", f.dir, frames_of(&f));
     if (!submit) {
-        printf("not submitted: sbatch %s/bake.sh, then sbatch --dependency=afterok:ID %s/merge.sh\n", f.dir,
-               f.dir);
+        if (f.bricks == 1)
+            printf("not submitted: sbatch %s/bake.sh (one %s per frame: each task writes its frame, no merge)\n",
+                   f.dir, render ? "tile" : "brick");
+        else
+            printf("not submitted: sbatch %s/bake.sh, then sbatch --dependency=afterok:ID %s/merge.sh\n", f.dir,
+                   f.dir);
         return CLI_OK;
     }
     return submit_missing(&f, 1);
