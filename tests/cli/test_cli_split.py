@@ -186,3 +186,19 @@ def test_farm_bad_options(tmp_path, args, words):
     r = run("farm", "slurm", "bake", SCENE, *args, "--dir", tmp_path / "jobs", "--no-submit")
     one_line_exit_2(r, words)
     assert not (tmp_path / "jobs").exists()
+
+
+@pytest.mark.parametrize("verb", ["bake", "render"])
+@pytest.mark.parametrize("args,words", [
+    (["--frames", "1-3", "-o", "c.EXT"], "#### frame pattern"),
+    (["-o", "c_##.EXT"], "no --frames"),
+    (["--frames", "1-3", "--time", "2", "-o", "c_##.EXT"], "exclude each other"),
+    (["--fps", "30", "-o", "c.EXT"], "--fps needs --frames"),
+])
+def test_frames_and_names_must_agree(tmp_path, verb, args, words):
+    ext = "vdb" if verb == "bake" else "png"
+    args = [str(tmp_path / a.replace("EXT", ext)) if a.startswith("c") else a for a in args]
+    extra = ["--res", 8] if verb == "bake" else []
+    r = run(verb, SCENE, *extra, *args)
+    one_line_exit_2(r, words)
+    assert os.listdir(tmp_path) == []
