@@ -17,9 +17,9 @@ bl_info = {
 
 import bpy
 
-from . import props, bake, handlers, ops, panel, export_pov  # binding loads via props
+from . import props, bake, handlers, ops, panel, export_pov, cluster  # binding loads via props
 
-_classes = ops.classes + export_pov.classes + panel.classes
+_classes = ops.classes + cluster.classes + export_pov.classes + panel.classes
 
 
 def register():

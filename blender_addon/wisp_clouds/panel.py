@@ -4,7 +4,7 @@ time, and the last bake's time and error; or why the library did not load."""
 
 import bpy
 
-from . import binding, material, props, scene_dict
+from . import binding, cluster, material, props, scene_dict
 
 
 class WISP_UL_shapes(bpy.types.UIList):
@@ -94,6 +94,7 @@ class WISP_PT_volume(bpy.types.Panel):
         row = box.row()
         row.operator("wisp.rebake")
         row.operator("wisp.bake_sequence")
+        cluster.draw(box, ob)
         st = context.scene.wisp_settings
         box.prop(st, "preview_light")
         if st.preview_light == "path":

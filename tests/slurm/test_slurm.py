@@ -9,6 +9,7 @@ the tests check that too, so a frame walk that ignored the time would fail.
 """
 import os
 import re
+import shutil
 import signal
 import subprocess
 import time
@@ -239,3 +240,20 @@ def test_render_split_by_frame_and_by_tile_is_byte_identical(slurm, tmp_path):
         assert open(out / ("frame_%04d.png" % f), "rb").read() == frames[f - 1], "frame %d" % f
     assert open(out4 / "frame_0004.png", "rb").read() == frames[3]
     assert os.listdir(jobs4 / "bricks") == [] and temporaries(out, out4, jobs, jobs4) == []
+
+
+BLENDER = shutil.which("blender")
+
+
+@pytest.mark.skipif(BLENDER is None, reason="Debian's blender is not installed (scripts/dev.sh installs it)")
+def test_blender_bake_on_cluster_loads_the_sequence(slurm, tmp_path):
+    env = dict(slurm.env, WISP_CLI=WISP, WISP_SOURCE_DIR=SOURCE_DIR, WISP_TEST_TMP=str(tmp_path / "blender"),
+               BLENDER_USER_RESOURCES=str(tmp_path / "user"), OMP_NUM_THREADS="2")
+    env["WISP_LIBRARY"] = os.environ.get("WISP_LIBRARY", "")
+    if BLENDER.startswith("/usr/bin/"):
+        env["PYTHONHOME"] = "/usr"  # Debian's Blender: its Python home (tests/blender/CMakeLists.txt)
+    r = subprocess.run([BLENDER, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "--python",
+                        os.path.join(os.path.dirname(os.path.abspath(__file__)), "blender_cluster.py")],
+                       capture_output=True, text=True, env=env, timeout=400)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    assert "checks passed" in r.stdout, r.stdout[-2000:]
