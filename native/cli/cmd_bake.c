@@ -304,7 +304,8 @@ int cmd_bake(int argc, char **argv)
     wisp_grid *grid = NULL;
     float *slab = NULL;
     char *path = NULL;
-    wisp_status s = wisp_scene_load(ctx, scene_path, &scene);
+    wisp_status s = frames_arg ? wisp_scene_load_frame(ctx, scene_path, frame_a, &scene)
+                               : wisp_scene_load(ctx, scene_path, &scene);
     int rc = CLI_OK;
     if (s) {
         rc = cli_status_exit(verb, ctx, s);
@@ -386,6 +387,20 @@ int cmd_bake(int argc, char **argv)
 
     for (long frame = frames_arg ? frame_a : 0; frame <= (frames_arg ? frame_b : 0); frame++) {
         double ft = frames_arg ? cli_frame_time(frame, fps) : t;
+        if (frames_arg && frame > frame_a) {
+            /* Each frame's own grid files (a #### sequence) */
+            wisp_scene_destroy(scene);
+            scene = NULL;
+            if ((s = wisp_scene_load_frame(ctx, scene_path, frame, &scene))) {
+                rc = cli_status_exit(verb, ctx, s);
+                goto done;
+            }
+            vol = wisp_scene_volume(scene, index);
+            vname = wisp_scene_volume_name(scene, index);
+            wisp_volume_get_bounds(vol, bmin, bmax);
+            memcpy(binfo.min, bmin, sizeof bmin);
+            memcpy(binfo.max, bmax, sizeof bmax);
+        }
         free(path);
         path = cli_frame_path(out, frame);
         if (!path) {

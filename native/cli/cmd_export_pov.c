@@ -183,7 +183,8 @@ int cmd_export_pov(int argc, char **argv)
         wisp_context_set_log(ctx, on_log, NULL);
     cli_install_interrupt();
     wisp_scene *scene = NULL;
-    wisp_status s = wisp_scene_load(ctx, scene_path, &scene);
+    wisp_status s = frame_a >= 0 ? wisp_scene_load_frame(ctx, scene_path, frame_a, &scene)
+                                 : wisp_scene_load(ctx, scene_path, &scene);
     if (s) {
         int rc = cli_status_exit(VERB, ctx, s);
         wisp_context_destroy(ctx);
@@ -203,6 +204,15 @@ int cmd_export_pov(int argc, char **argv)
              * every df3 name derived from it (OUT_0007_cloud.df3). */
             opt.frame = -1;
             opt.time = (double)f / fps;
+            if (f > frame_a) {
+                /* Each frame's own grid files (a #### sequence) */
+                wisp_scene_destroy(scene);
+                scene = NULL;
+                if ((s = wisp_scene_load_frame(ctx, scene_path, f, &scene))) {
+                    free(p);
+                    break;
+                }
+            }
             s = wisp_export_pov(scene, p, &opt, cli_progress, (void *)VERB);
             free(p);
         }

@@ -267,7 +267,8 @@ int cmd_render(int argc, char **argv)
     cli_install_interrupt();
     wisp_scene *scene = NULL;
     if (s == WISP_STATUS_OK)
-        s = wisp_scene_load(ctx, scene_path, &scene);
+        s = frames_arg ? wisp_scene_load_frame(ctx, scene_path, frame_a, &scene)
+                       : wisp_scene_load(ctx, scene_path, &scene);
     if (s != WISP_STATUS_OK) {
         int rc = cli_status_exit("render", ctx, s);
         /* a scene that cannot be read is bad input, whatever the cause */
@@ -294,6 +295,17 @@ int cmd_render(int argc, char **argv)
     const char *out_file = frame_path ? frame_path : out_path;
     if (frames_arg)
         opt.time = cli_frame_time(frame, fps);
+    if (frames_arg && frame > frame_a) {
+        /* Each frame's own grid files (a #### sequence) */
+        wisp_scene_destroy(scene);
+        scene = NULL;
+        if ((s = wisp_scene_load_frame(ctx, scene_path, frame, &scene))) {
+            rc = cli_status_exit("render", ctx, s);
+            break;
+        }
+        if (seed >= 0)
+            wisp_scene_set_seed(scene, (uint32_t)seed);
+    }
     wisp_image_destroy(img);
     img = NULL;
     memset(&stats, 0, sizeof stats);

@@ -3,6 +3,7 @@
 Slurm.  A split gives the bytes of the whole; every bad value exits 2 with
 one line naming what is wrong, and leaves no file and any old file as it
 was.  (The Slurm tier, tests/slurm, runs the same on a cluster.)"""
+import json
 import os
 import shutil
 
@@ -202,3 +203,31 @@ def test_frames_and_names_must_agree(tmp_path, verb, args, words):
     r = run(verb, SCENE, *extra, *args)
     one_line_exit_2(r, words)
     assert os.listdir(tmp_path) == []
+
+
+def test_grid_file_sequence_is_walked_by_frame(tmp_path):
+    """A grid volume whose file holds #### reads each frame's file in
+    render, bake and export-pov --frames; a missing frame's file is exit 2
+    naming it."""
+    assert run("bake", SCENE, "--res", 12, "--frames", "1-3", "-o", tmp_path / "cloud_####.vdb",
+               "--quiet").returncode == 0
+    r = run("import", tmp_path / "cloud_0001.vdb", "-o", tmp_path / "lit.json")
+    assert r.returncode == 0, r.stderr
+    scene = json.loads((tmp_path / "lit.json").read_text())
+    assert scene["volumes"][0]["file"].endswith("cloud_0001.vdb")
+    for name, file in (("seq.json", "cloud_####.vdb"), ("lit2.json", "cloud_0002.vdb")):
+        scene["volumes"][0]["file"] = file
+        (tmp_path / name).write_text(json.dumps(scene))
+    size = ["--width", 24, "--height", 16, "--quiet"]
+    assert run("render", tmp_path / "seq.json", *size, "--frames", "1-3", "-o", tmp_path / "f_####.png").returncode == 0
+    assert run("render", tmp_path / "lit2.json", *size, "--frames", "2-2", "-o", tmp_path / "l2.png").returncode == 0
+    f = [open(tmp_path / ("f_%04d.png" % i), "rb").read() for i in (1, 2, 3)]
+    assert f[1] == open(tmp_path / "l2.png", "rb").read() and len(set(f)) == 3
+    r = run("export-pov", tmp_path / "seq.json", "--frames", "2-3", "-o", tmp_path / "p.pov")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "p_0003.pov").exists()
+    for verb, extra, out in (("render", size, "g_####.png"), ("bake", ["--res", 8], "b_####.vdb"),
+                             ("export-pov", [], "q.pov")):
+        r = run(verb, tmp_path / "seq.json", *extra, "--frames", "4-4", "-o", tmp_path / out)
+        one_line_exit_2(r, "volumes[0].file", "cloud_0004.vdb")
+    assert not [p for p in os.listdir(tmp_path) if p.startswith(("g_", "b_", "q"))]

@@ -532,6 +532,14 @@ typedef struct wisp_scene wisp_scene;
  * WISP_STATUS_OUT_OF_MEMORY.  On failure *out is NULL.  Destroy with
  * wisp_scene_destroy() before the context. */
 WISP_API wisp_status wisp_scene_load(wisp_context *ctx, const char *path, wisp_scene **out);
+/* wisp_scene_load for frame (>= 0) of a sequence: a grid volume whose
+ * "file" holds a run of '#' reads that frame's file, the run replaced by
+ * the frame number zero-padded to its width (cloud_####.vdb, frame 7:
+ * cloud_0007.vdb); a missing frame file fails as a missing file does,
+ * naming it.  The frame does not set the time (the caller's, e.g.
+ * frame / fps). */
+WISP_API wisp_status wisp_scene_load_frame(wisp_context *ctx, const char *path, long frame,
+                                           wisp_scene **out);
 /* The same from a NUL-terminated string; base_dir resolves relative files
  * (NULL = cwd); name is used in messages (NULL = "<string>"). */
 WISP_API wisp_status wisp_scene_parse(wisp_context *ctx, const char *json, const char *base_dir,

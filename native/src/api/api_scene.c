@@ -33,7 +33,25 @@ static char *folder_of(const char *path)
     return d;
 }
 
+static wisp_status scene_load(wisp_context *ctx, const char *path, long frame, wisp_scene **out);
+
 wisp_status wisp_scene_load(wisp_context *ctx, const char *path, wisp_scene **out)
+{
+    return scene_load(ctx, path, -1, out);
+}
+
+wisp_status wisp_scene_load_frame(wisp_context *ctx, const char *path, long frame, wisp_scene **out)
+{
+    if (frame < 0) {
+        if (out)
+            *out = NULL;
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: frame %ld is negative", path ? path : "",
+                         frame);
+    }
+    return scene_load(ctx, path, frame, out);
+}
+
+static wisp_status scene_load(wisp_context *ctx, const char *path, long frame, wisp_scene **out)
 {
     if (out)
         *out = NULL;
@@ -74,7 +92,7 @@ wisp_status wisp_scene_load(wisp_context *ctx, const char *path, wisp_scene **ou
         free(text);
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "%s: out of memory", path);
     }
-    wisp_status s = scene_json_parse(ctx, text, len, dir, path, path, out);
+    wisp_status s = scene_json_parse_frame(ctx, text, len, dir, path, path, frame, out);
     free(dir);
     free(text);
     return s;

@@ -24,6 +24,7 @@ typedef struct json_reader {
     const char *base_dir; /* for relative file names */
     const char *text;     /* the JSON text (may be NULL): messages then give the line */
     size_t text_len;
+    long frame;           /* >= 0: a grid file's first run of '#' becomes this frame number */
 } json_reader;
 
 /* Offset in text of the value at a JSON path as jr_path_key/jr_path_index

@@ -683,6 +683,19 @@ static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const c
     if (!df3 && !vdb)
         return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path,
                      "\"%.200s\": the grid model reads .df3 or .vdb files", f);
+    /* A sequence: the first run of '#' in the file's name is the frame
+     * number, zero-padded to the run's width (cloud_####.vdb), when the
+     * scene is loaded for a frame (wisp_scene_load_frame). */
+    char framed[1024];
+    const char *slash = strrchr(f, '/');
+    const char *hash = r->frame >= 0 ? strchr(slash ? slash : f, '#') : NULL;
+    if (hash) {
+        size_t run = strspn(hash, "#");
+        int n = snprintf(framed, sizeof framed, "%.*s%0*ld%s", (int)(hash - f), f, (int)run, r->frame, hash + run);
+        if (n < 0 || (size_t)n >= sizeof framed)
+            return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "\"%.200s\": the file name is too long", f);
+        f = framed;
+    }
     size_t need = strlen(r->base_dir) + strlen(f) + 2;
     char *full = malloc(need);
     if (!full)
@@ -1333,9 +1346,15 @@ static int too_deep(const char *json, size_t len, int max_depth, char path[JR_PA
 wisp_status scene_json_parse(wisp_context *ctx, const char *json, size_t len, const char *base_dir,
                              const char *name, const char *source_path, wisp_scene **out)
 {
+    return scene_json_parse_frame(ctx, json, len, base_dir, name, source_path, -1, out);
+}
+
+wisp_status scene_json_parse_frame(wisp_context *ctx, const char *json, size_t len, const char *base_dir,
+                                   const char *name, const char *source_path, long frame, wisp_scene **out)
+{
     static const char *const keys[] = {"camera", "image",  "background", "ambient",  "sky_light",
                                        "lights", "solids", "volumes",    "march"};
-    json_reader rd = {ctx, name, base_dir ? base_dir : ".", NULL, 0};
+    json_reader rd = {ctx, name, base_dir ? base_dir : ".", NULL, 0, frame};
     const json_reader *r = &rd;
     *out = NULL;
     /* A UTF-8 byte-order mark is harmless; some editors write one. */

@@ -15,5 +15,10 @@
 wisp_status scene_json_parse(wisp_context *ctx, const char *json, size_t len,
                              const char *base_dir, const char *name,
                              const char *source_path, wisp_scene **out);
+/* The same for one frame of a sequence: a grid volume's file name with a
+ * run of '#' reads the frame's file (cloud_####.vdb -> cloud_0007.vdb);
+ * frame -1 leaves names as they are. */
+wisp_status scene_json_parse_frame(wisp_context *ctx, const char *json, size_t len, const char *base_dir,
+                                   const char *name, const char *source_path, long frame, wisp_scene **out);
 
 #endif
