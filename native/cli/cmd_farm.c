@@ -1021,18 +1021,23 @@ static int make_jobs(int argc, char **argv, const char *kind)
         }
     }
     if (bricks == 0) {
+        /* As few slabs as keep the largest, ceil(nz / N) layers of nx ny
+         * floats, within the budget: N = ceil(nz / layers that fit).  With
+         * --voxel the size is known only once the scene is read: one brick
+         * unless --bricks says otherwise. */
         double budget = (double)(brick_mem ? brick_mem : f.mem / 2) * 1048576.0;
-        double vox = 1;
+        bricks = 1;
         if (res) {
             long d[3] = {0, 0, 0};
             if (sscanf(res, "%ld,%ld,%ld", &d[0], &d[1], &d[2]) != 3)
                 d[0] = d[1] = d[2] = nz;
-            vox = (double)d[0] * (double)d[1] * (double)d[2];
+            double layer = (double)d[0] * (double)d[1] * 4.0;
+            double fit = budget / layer < 1 ? 1 : (double)(long)(budget / layer);
+            double n = (double)nz / fit;
+            bricks = (long)n < n ? (long)n + 1 : (long)n;
+            if (bricks < 1)
+                bricks = 1;
         }
-        double need = vox * 4.0 / budget;
-        bricks = need <= 1 ? 1 : (long)need + 1;
-        if (nz && bricks > nz)
-            bricks = nz;
     }
     if (!render && nz && bricks > nz) {
         cli_error(VERB, "--bricks %ld: the grid has %ld z layers, so at most %ld bricks", bricks, nz, nz);

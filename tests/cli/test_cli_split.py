@@ -231,3 +231,14 @@ def test_grid_file_sequence_is_walked_by_frame(tmp_path):
         r = run(verb, tmp_path / "seq.json", *extra, "--frames", "4-4", "-o", tmp_path / out)
         one_line_exit_2(r, "volumes[0].file", "cloud_0004.vdb")
     assert not [p for p in os.listdir(tmp_path) if p.startswith(("g_", "b_", "q"))]
+
+
+@pytest.mark.parametrize("mb,n", [(1, 8), (2, 4), (3, 3), (8, 1)])
+def test_farm_bricks_fit_the_memory_budget(tmp_path, mb, n):
+    """128^3 floats are 64 KiB a z layer: a budget of mb MiB holds 16 mb
+    layers, so ceil(128 / (16 mb)) bricks, each within it."""
+    r = run("farm", "slurm", "bake", SCENE, "--res", 128, "--frames", "1-2", "--brick-mem", mb,
+            "-o", tmp_path / "c_####.vdb", "--dir", tmp_path / "jobs", "--no-submit")
+    assert r.returncode == 0, r.stderr
+    assert "(%d tasks: 2 frames x %d bricks)" % (2 * n, n) in r.stdout, r.stdout
+    assert -(-128 // n) * 65536 <= mb << 20  # the largest slab, ceil(128 / n) layers, fits
