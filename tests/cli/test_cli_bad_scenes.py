@@ -50,6 +50,10 @@ EXPECT = {
     "sun_angle.json": "lights[0].angle: 200 must be less than 180",
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
+    "noise_target_negative.json": "march.noise_target: -0.1 is below the minimum 0",
+    "noise_target_one.json": "march.noise_target: 1 must be less than 1",
+    "noise_target_nan.json": "JSON has no NaN",
+    "noise_target_string.json": "march.noise_target: expected a number",
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

@@ -629,7 +629,7 @@ WISP_API void wisp_scene_image_view(const wisp_scene *scene, double *exposure, w
  * Counts are totals over all threads and samples (identical for any thread
  * count); seconds is wall-clock time of the render call. */
 typedef struct wisp_render_stats {
-    uint64_t camera_rays;     /* primary rays: width * height * spp */
+    uint64_t camera_rays;     /* primary rays: width * height * spp, fewer with march.noise_target */
     uint64_t shadow_rays;     /* rays towards lights (from volume samples and solids) */
     uint64_t density_samples; /* density evaluations, view and shadow rays together */
     double seconds;

@@ -28,6 +28,13 @@
 /* How often thread 0 reports progress from inside a long tile. */
 #define RENDER_POLL_SECONDS 0.1
 
+/* Samples per round of a pixel with a noise target (march.noise_target):
+ * the pilot that measures its spread, and the step its count grows by. */
+#define RENDER_ROUND 16
+#ifndef RENDER_PILOT
+#define RENDER_PILOT 32
+#endif
+
 typedef struct render_poll {
     atomic_int *cancel;
     atomic_long *done;
@@ -55,8 +62,73 @@ static int render_poll_cancel(render_poll *p)
     return 0;
 }
 
+/* One sample's radiance along the ray through screen point (x, y). */
+static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_rig *rig, int i, int j,
+                          int s, float x, float y)
+{
+    vec3 o, d;
+    camera_ray(rig, x, y, &o, &d);
+    if (mc->integrator == WISP_INTEGRATOR_POV37)
+        return march_ray_pov37(mc, sc, o, d);
+    if (mc->integrator == WISP_INTEGRATOR_PATH) {
+        rng_stream r = rng_stream_at((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x9a7bu, mc->seed);
+        return march_path(mc, sc, o, d, &r, 1);
+    }
+    float u = mc->jitter ? 1.0f - camera_hash01((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x3cu) : 1.0f;
+    return march_ray(mc, sc, o, d, u);
+}
+
+/* Pixel (i, j) with a noise target.  A pilot round of RENDER_ROUND
+ * samples measures the spread of the pixel's grey value (r + g + b) / 3:
+ * from its mean m and sample variance v, N = v / (target m)^2 samples give
+ * a mean of relative standard error target.  The pixel is then the mean of
+ * N further samples (at least one round, rounded up to whole rounds, at
+ * most spp - RENDER_ROUND), each round stratified over the pixel on its
+ * own.  The pilot is left out of the mean: N depends on the pilot alone,
+ * so the mean of the samples after it is unbiased, where stopping on the
+ * samples' own running error would favour the pixels that have not yet
+ * drawn a bright path (measured 7 standard errors low on a cloud).  Only
+ * this pixel's samples decide, so the image is the same for any thread
+ * count.  Returns the samples traced, the pilot included. */
+static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const camera_rig *rig,
+                               const wisp_image *im, int spp, float target, int i, int j, vec3 *out)
+{
+    double mean = 0.0, m2 = 0.0; /* Welford's running mean and sum of squared deviations */
+    for (int s = 0; s < RENDER_PILOT; s++) {
+        float x, y;
+        camera_sample_round(i, j, s, 0, RENDER_PILOT, im->width, im->height, &x, &y);
+        vec3 c = render_sample(mc, sc, rig, i, j, s, x, y);
+        double g = ((double)c.x + (double)c.y + (double)c.z) / 3.0;
+        if (!isfinite(g))
+            g = 0.0;
+        double dl = g - mean;
+        mean += dl / (double)(s + 1);
+        m2 += dl * (g - mean);
+    }
+    double var = m2 / (double)(RENDER_PILOT - 1), want = (double)target * mean;
+    int most = spp - RENDER_PILOT, n = RENDER_ROUND;
+    if (var > 0.0) {
+        double need = mean > 0.0 ? var / (want * want) : (double)most;
+        n = need < (double)most ? RENDER_ROUND * (int)ceil(need / RENDER_ROUND) : most;
+        if (n < RENDER_ROUND)
+            n = RENDER_ROUND;
+    }
+    vec3 sum = v3(0, 0, 0);
+    for (int s0 = RENDER_PILOT; s0 < RENDER_PILOT + n; s0 += RENDER_ROUND) {
+        int nr = RENDER_PILOT + n - s0 < RENDER_ROUND ? RENDER_PILOT + n - s0 : RENDER_ROUND;
+        for (int s = s0; s < s0 + nr; s++) {
+            float x, y;
+            camera_sample_round(i, j, s, s0, nr, im->width, im->height, &x, &y);
+            sum = v3_add(sum, render_sample(mc, sc, rig, i, j, s, x, y));
+        }
+    }
+    *out = v3_scale(sum, 1.0f / (float)n);
+    return RENDER_PILOT + n;
+}
+
 static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig *rig,
-                        wisp_image *im, int spp, long tile, int tiles_x, render_poll *poll)
+                        wisp_image *im, int spp, float target, long tile, int tiles_x,
+                        render_poll *poll, uint64_t *rays)
 {
     int x0 = (int)(tile % tiles_x) * RENDER_TILE, y0 = (int)(tile / tiles_x) * RENDER_TILE;
     int x1 = x0 + RENDER_TILE < im->width ? x0 + RENDER_TILE : im->width;
@@ -64,26 +136,17 @@ static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig
     for (int j = y0; j < y1; j++) {
         for (int i = x0; i < x1; i++) {
             vec3 sum = v3(0, 0, 0);
-            for (int s = 0; s < spp; s++) {
-                float x, y;
-                camera_sample(i, j, s, spp, im->width, im->height, &x, &y);
-                vec3 o, d;
-                camera_ray(rig, x, y, &o, &d);
-                vec3 c;
-                if (mc->integrator == WISP_INTEGRATOR_POV37) {
-                    c = march_ray_pov37(mc, sc, o, d);
-                } else if (mc->integrator == WISP_INTEGRATOR_PATH) {
-                    rng_stream r = rng_stream_at((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x9a7bu, mc->seed);
-                    c = march_path(mc, sc, o, d, &r, 1);
-                } else {
-                    float u = mc->jitter
-                                  ? 1.0f - camera_hash01((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x3cu)
-                                  : 1.0f;
-                    c = march_ray(mc, sc, o, d, u);
+            if (target > 0.0f && spp >= RENDER_PILOT + RENDER_ROUND) {
+                *rays += (uint64_t)render_pixel_target(mc, sc, rig, im, spp, target, i, j, &sum);
+            } else {
+                for (int s = 0; s < spp; s++) {
+                    float x, y;
+                    camera_sample(i, j, s, spp, im->width, im->height, &x, &y);
+                    sum = v3_add(sum, render_sample(mc, sc, rig, i, j, s, x, y));
                 }
-                sum = v3_add(sum, c);
+                sum = v3_scale(sum, 1.0f / (float)spp);
+                *rays += (uint64_t)spp;
             }
-            sum = v3_scale(sum, 1.0f / (float)spp);
             float *px = im->pixels + ((size_t)j * (size_t)im->width + (size_t)i) * 3;
             px[0] = isfinite(sum.x) ? sum.x : 0.0f;
             px[1] = isfinite(sum.y) ? sum.y : 0.0f;
@@ -117,7 +180,8 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
     }
     int nthreads = wisp_thread_count(ctx);
     march_scratch *scr = calloc((size_t)nthreads, sizeof *scr);
-    int ok = scr != NULL;
+    uint64_t *rays = calloc((size_t)nthreads, sizeof *rays); /* camera rays per thread */
+    int ok = scr != NULL && rays != NULL;
     for (int t = 0; ok && t < nthreads; t++)
         ok = march_scratch_init(&scr[t], &mc);
     if (!ok) {
@@ -125,6 +189,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
             for (int t = 0; t < nthreads; t++)
                 march_scratch_release(&scr[t]);
         free(scr);
+        free(rays);
         march_ctx_release(&mc);
         wisp_image_destroy(im);
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
@@ -144,6 +209,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         for (int t = 0; t < nthreads; t++)
             march_scratch_release(&scr[t]);
         free(scr);
+        free(rays);
         march_ctx_release(&mc);
         wisp_image_destroy(im);
         return st;
@@ -160,6 +226,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
             for (int t = 0; t < nthreads; t++)
                 march_scratch_release(&scr[t]);
             free(scr);
+            free(rays);
             march_ctx_release(&mc);
             wisp_image_destroy(im);
             return st;
@@ -185,7 +252,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         for (long tile = 0; tile < ntiles; tile++) {
             if (atomic_load(&cancel))
                 continue;
-            render_tile(&mc, sc, &rig, im, spp, tile, tiles_x, &poll);
+            render_tile(&mc, sc, &rig, im, spp, scene->march.noise_target, tile, tiles_x, &poll, &rays[tid]);
             long d = atomic_fetch_add(&done, 1) + 1;
             if (tid == 0 && progress && d < ntiles && !progress(user, (double)d / (double)ntiles))
                 atomic_store(&cancel, 1);
@@ -194,13 +261,15 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
     if (!atomic_load(&cancel) && progress && !progress(user, 1.0))
         cancel = 1;
 
-    uint64_t shadow_rays = 0, density = 0;
+    uint64_t shadow_rays = 0, density = 0, camera_rays = 0;
     for (int t = 0; t < nthreads; t++) {
+        camera_rays += rays[t];
         shadow_rays += scr[t].count.shadow_rays;
         density += scr[t].count.density_samples;
         march_scratch_release(&scr[t]);
     }
     free(scr);
+    free(rays);
     shadow_tables_release(&tables);
     march_ctx_release(&mc);
     if (atomic_load(&cancel)) {
@@ -208,7 +277,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
         return wisp_fail(ctx, WISP_STATUS_CANCELLED, "render: cancelled");
     }
     if (stats) {
-        stats->camera_rays = (uint64_t)width * (uint64_t)height * (uint64_t)spp;
+        stats->camera_rays = camera_rays;
         stats->shadow_rays = shadow_rays;
         stats->density_samples = density;
         stats->seconds = omp_get_wtime() - t_start;

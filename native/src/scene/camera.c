@@ -87,3 +87,16 @@ void camera_sample(int i, int j, int s, int n, int width, int height, float *x, 
     *x = px / (float)width - 0.5f;
     *y = 0.5f - py / (float)height;
 }
+
+void camera_sample_round(int i, int j, int s, int s0, int n, int width, int height, float *x, float *y)
+{
+    int cols = (int)ceil(sqrt((double)n));
+    int rows = (n + cols - 1) / cols;
+    int cx = (s - s0) % cols, cy = (s - s0) / cols;
+    float ux = camera_hash01((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x51u);
+    float uy = camera_hash01((uint32_t)i, (uint32_t)j, (uint32_t)s, 0xa7u);
+    float px = (float)i + ((float)cx + ux) / (float)cols;
+    float py = (float)j + ((float)cy + uy) / (float)rows;
+    *x = px / (float)width - 0.5f;
+    *y = 0.5f - py / (float)height;
+}

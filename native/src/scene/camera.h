@@ -31,6 +31,13 @@ void camera_ray(const camera_rig *rig, float x, float y, vec3 *origin, vec3 *dir
  * jittered by a hash of (i, j, s), never by thread. */
 void camera_sample(int i, int j, int s, int n, int width, int height, float *x, float *y);
 
+/* Screen point of sample s of pixel (i, j) when samples come in rounds
+ * (the noise target, render.c): s lies in the round of n samples starting
+ * at s0, which is stratified on its own as camera_sample stratifies n
+ * samples (cell s - s0), jittered by a hash of (i, j, s), so every round
+ * covers the whole pixel and no two rounds repeat a position. */
+void camera_sample_round(int i, int j, int s, int s0, int n, int width, int height, float *x, float *y);
+
 /* A 32-bit hash of four integers (lowbias32 finaliser steps), for per-pixel
  * random numbers that depend only on pixel and sample index. */
 uint32_t camera_hash(uint32_t a, uint32_t b, uint32_t c, uint32_t d);

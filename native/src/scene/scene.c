@@ -95,6 +95,7 @@ void scene_init_defaults(wisp_scene *s)
     s->march.max_bounces = 64; /* Cycles' "full" volume bounces */
     s->march.ms_res = 0; /* single scattering, as the thesis and POV-Ray */
     s->march.ms_paths = 20;
+    s->march.noise_target = 0.0f; /* every pixel takes all its samples */
  /* Cycles' default volume bounces are 0; 64 is its "full" */
     /* POV-Ray 3.7 media defaults (POVRAY.md 3.4). */
     s->march.pov37.intervals = 1;

@@ -118,6 +118,8 @@ typedef struct march_settings {
     int ms_res;                 /* exact: multiple-scattering light grid (march_msgrid.h),
                                  * nodes along the longest side; 0: single scattering */
     int ms_paths;               /* exact: paths per grid node */
+    float noise_target;         /* relative standard error at which a pixel stops taking
+                                 * samples (render.c), in [0, 1); 0: every pixel takes spp */
     float step;                 /* view step, metres; 0 = auto from the bounds */
     float shadow_step;          /* shadow-ray step; 0 = auto */
     march_shadows shadows;

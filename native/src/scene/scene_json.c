@@ -1121,7 +1121,8 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
 {
     static const char *const keys[] = {"integrator", "step", "shadow_step", "shadows", "table_res",
                                        "termination", "jitter", "skip", "cache", "pov37",
-                                       "max_bounces", "seed", "multiple_scattering"};
+                                       "max_bounces", "seed", "multiple_scattering",
+                                       "noise_target"};
     static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold"};
     /* in the order of wisp_integrator */
     static const char *const integrators[] = {"exact", "pov37", "path"};
@@ -1158,6 +1159,9 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
         if (!st)
             m->seed = (unsigned)seed;
     }
+    if (!st)
+        st = jr_float(r, jm, "march", "noise_target", &m->noise_target,
+                      (jr_range){0, 1, 0, 1, "a relative standard error; 0 takes every sample"});
     /* multiple_scattering: true, false, or {"res": R, "paths": N} */
     const cJSON *jo = jr_get(jm, "multiple_scattering");
     if (!st && jo) {
