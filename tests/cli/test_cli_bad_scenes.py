@@ -54,6 +54,7 @@ EXPECT = {
     "noise_target_one.json": "march.noise_target: 1 must be less than 1",
     "noise_target_nan.json": "JSON has no NaN",
     "noise_target_string.json": "march.noise_target: expected a number",
+    "pov37_multiple_scattering.json": "march.pov37.multiple_scattering: expected true or false",
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

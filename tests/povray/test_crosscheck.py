@@ -31,6 +31,10 @@ CASES = {
     "gas_cloud": "procedural",
     "shadow_plane": "procedural",
     "point_fade": "procedural",
+    # the multiple-scattering grid as a second, emitting media (one J df3; three
+    # under a coloured sky light)
+    "msgrid_hg": "procedural",
+    "msgrid_sky": "procedural",
     # the Gardner sky goes to POV-Ray as a 2048x1024 image map (per-pixel lookup)
     "sky_cloud": "sky",
     "spiral_df3": "grid",

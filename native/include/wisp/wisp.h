@@ -657,7 +657,10 @@ typedef struct wisp_pov_options {
 WISP_API void wisp_pov_options_default(wisp_pov_options *opt);
 /* Writes path (.pov) and one df3 per volume beside it, named
  * <pov stem>_<volume name>[_<frame>].df3, plus <pov stem>_sky[_<frame>].png
- * when the background is a sky.  Each file written atomically; the df3s and
+ * when the background is a sky, plus <pov stem>_<volume name>_ms[_r|_g|_b]
+ * [_<frame>].df3 per scattering volume when the scene's
+ * march.pov37.multiple_scattering is on (the multiple-scattering grid as
+ * emitting media, docs/povray.md).  Each file written atomically; the df3s and
  * the sky are staged and renamed into place before the .pov is committed, so
  * a failure or a cancel (progress returning false) leaves none of them.
  *

@@ -68,7 +68,8 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
     mc->time = isfinite(time) ? time : 0.0f;
     const march_settings *ms = &scene->march;
     mc->max_bounces = ms->max_bounces > 0 ? ms->max_bounces : 1;
-    mc->msgrid = mc->integrator == WISP_INTEGRATOR_EXACT && ms->ms_res > 0;
+    mc->msgrid = (mc->integrator == WISP_INTEGRATOR_EXACT && ms->ms_res > 0) ||
+                 (mc->integrator == WISP_INTEGRATOR_POV37 && ms->pov37.multiple_scattering);
     mc->termination = isfinite(ms->termination) && ms->termination > 0.0f ? ms->termination : 0.0f;
     mc->jitter = ms->jitter != 0;
     mc->shadows = ms->shadows != SHADOWS_NONE;
@@ -471,13 +472,16 @@ void march_source(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d, const 
     if (scatter) {
         /* the thesis's raised ambient inside the cloud: sigma_s * ambient */
         S = v3_add(S, v3_mul(ss, mc->scene->ambient));
-        /* light scattered twice or more, from the grid (march_msgrid.h) */
+        /* light scattered twice or more, from the grid (march_msgrid.h);
+         * pov37 takes its J alone, the isotropic emission export-pov writes */
         if (mc->msgrid)
             for (int a = 0; a < nact; a++) {
                 const march_volume *mv = &mc->volumes[act[a]];
                 if (mv->ms.node && dens[a] > 0.0f)
                     S = v3_add(S, v3_mul(v3_scale(mv->scattering, dens[a]),
-                                         march_msgrid_light(&mv->ms, p, d, mv->mean_cosine)));
+                                         mc->integrator == WISP_INTEGRATOR_POV37
+                                             ? march_msgrid_lerp(&mv->ms, mv->ms.node, p)
+                                             : march_msgrid_light(&mv->ms, p, d, mv->mean_cosine)));
             }
         for (size_t l = 0; l < mc->light_count; l++) {
             light_in(mc, sc, l, p, act, nact);

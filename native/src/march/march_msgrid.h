@@ -33,6 +33,12 @@
 wisp_status march_msgrid_build(march_ctx *mc, march_scratch *scratch, int nthreads, int res, int paths,
                                wisp_progress_fn progress, void *user);
 void march_msgrid_release(march_msgrid *g);
+/* The grid's resolution for scene: march.multiple_scattering's res, or its
+ * default when only march.pov37.multiple_scattering asks for the grid. */
+static inline int march_msgrid_res(const wisp_scene *scene)
+{
+    return scene->march.ms_res > 0 ? scene->march.ms_res : MARCH_MS_DEFAULT_RES;
+}
 
 /* The trilinear blend of vals (a grid of g's shape) at p inside the bounds. */
 static inline vec3 march_msgrid_lerp(const march_msgrid *g, const vec3 *vals, vec3 p)

@@ -35,6 +35,7 @@
  * the .pov committed.  A cancel or failure removes every staging file. */
 #define _POSIX_C_SOURCE 200809L
 #include "pov_export.h"
+#include "pov_msgrid.h"
 
 #include <errno.h>
 #include <float.h>
@@ -213,6 +214,7 @@ typedef struct vol_out {
     double max_density;
     int staged;                     /* part_path exists */
     int interpolate;                /* POV-Ray's df3 mode: 1, or the grid model's */
+    pov_ms_out ms;                  /* the multiple-scattering grid's df3s (pov_msgrid.h) */
 } vol_out;
 
 /* Progress of one volume mapped into its share of the whole export. */
@@ -475,10 +477,18 @@ static void write_header(pov_out *o, fmtbuf *f, const wisp_scene *sc, const char
            "// Units are wisp's metres; colours are linear (assumed_gamma 1.0).\n//\n");
     /* POV-Ray 3.7's media scatter light once (POVRAY.md 3): say what of
      * wisp's light the scene cannot carry */
-    put(o, "// Light: POV-Ray 3.7's media have single scattering only, as wisp's exact and\n"
-           "// pov37 integrators without multiple scattering; light scattered twice or more\n"
-           "// (wisp's \"path\" integrator, march.multiple_scattering) is not in this scene%s.\n\n",
-        sc->sky_light ? ", and neither is the sky light (the background lighting the media)" : "");
+    if (sc->march.pov37.multiple_scattering)
+        put(o, "// Light: POV-Ray 3.7's media have single scattering only.  The light scattered\n"
+               "// twice or more is here as each volume's second media, emitting sigma_s J from\n"
+               "// wisp's multiple-scattering grid (march.pov37.multiple_scattering), isotropic:\n"
+               "// the grid's directional (P1) term is lost%s.\n\n",
+            sc->sky_light ? ", and so is the sky light's single scattering (the background\n"
+                            "// lighting the media directly; what it scatters further is in J)" : "");
+    else
+        put(o, "// Light: POV-Ray 3.7's media have single scattering only, as wisp's exact and\n"
+               "// pov37 integrators without multiple scattering; light scattered twice or more\n"
+               "// (wisp's \"path\" integrator, march.multiple_scattering) is not in this scene%s.\n\n",
+            sc->sky_light ? ", and neither is the sky light (the background lighting the media)" : "");
     put(o, "#version 3.7;\n\n");
     int trace = 10 + 4 * (int)sc->volume_count;
     if (trace > 256)
@@ -717,6 +727,99 @@ static void write_solids(pov_out *o, fmtbuf *f, const wisp_scene *sc)
     }
 }
 
+/* The density {} block of a volume's media: its df3, placed on the box. */
+static void write_density(pov_out *o, fmtbuf *f, const vol_out *vo)
+{
+    const pov_volume_plan *pl = &vo->plan;
+    put(o, "      density {\n        density_file df3 \"%s\" interpolate %d\n", vo->df3_file,
+        vo->interpolate);
+    /* The df3 keeps wisp's axis order (x fastest, then wisp y, then z), so
+     * that it reads back into wisp unchanged; POV-Ray reads its second axis
+     * as its own y, which is wisp's z: the matrix swaps them back. */
+    put(o, "        // the df3 is in wisp's axis order (x, y, z): swap its y and z into POV-Ray's\n"
+           "        matrix <1, 0, 0,  0, 0, 1,  0, 1, 0,  0, 0, 0>\n");
+    if (pl->constant) {
+        /* POV-Ray's df3 cube is half-open: a ray entering through a box
+         * face at the cube's far side (x, y or z = 1) takes its first sample
+         * there and reads 0 (POVRAY.md 6.8).  A constant grid reads the
+         * same anywhere, so its cube is made twice the box and centred on it. */
+        put(o, "        scale 2 translate -0.5 // a constant: the cube overhangs the box\n");
+    } else if (pl->resample_grid) {
+        /* The first sample of a ray entering through a face sits on the
+         * face, where E is 0 or 1 give or take rounding: the half-open cube
+         * makes that a coin toss between V[0] (or the wrapped V[0]) and 0.
+         * Moving the cube a millionth of the box towards -xyz settles it as
+         * the half-open rule means it: near faces read V[0], far faces 0
+         * (measured: POV-Ray's own render of spiral.df3 otherwise changes
+         * under a 1e-6 shift).  Samples move by 1e-6 of the box. */
+        put(o, "        translate -1e-6 // entering samples: near faces inside, far faces out\n");
+    } else {
+        /* In the box's unit cube a voxel is 1/n; the padded cube is N/n long
+         * and starts (pad - 1/2) voxels below 0, putting its sample pad + i
+         * at (i + 1/2)/n: voxel i's centre. */
+        /* interpolate 0 reads voxel i over [i/N, (i+1)/N): a .vdb grid read
+         * nearest (OpenVDB's PointSampler: the nearest centre) wants that
+         * cell centred on the voxel centre, so its cube starts pad voxels
+         * below 0, not (pad - 1/2). */
+        double shift = pl->vdb_grid && vo->interpolate == 0 ? 0.0 : 0.5;
+        double sc3[3], tr[3];
+        for (int a = 0; a < 3; a++) {
+            double n = (double)pl->n[a];
+            sc3[a] = (double)vo->dims[a] / n;
+            tr[a] = -((double)pl->pad - shift) / n;
+        }
+        put(o, "        scale %s\n        translate %s\n", pvec_d(f, sc3), pvec_d(f, tr));
+    }
+    put(o, "      }\n");
+}
+
+/* The second media of a volume with a multiple-scattering grid
+ * (pov_msgrid.h): emission sigma_s J as the volume's density df3 times
+ * J's df3, one media per df3. */
+static void write_ms_media(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scene_volume *sv,
+                           const vol_out *vo)
+{
+    const pov_ms_out *ms = &vo->ms;
+    const march_pov37 *m = &sc->march.pov37;
+    vec3 scattering = v3_scale(sv->optics.scattering, (float)vo->scale);
+    phase_fn pov;
+    phase_pov_equivalent(&sv->optics.phase, &pov);
+    for (int c = 0; c < ms->channels; c++) {
+        vec3 e = v3_scale(scattering, (float)ms->scale[c]);
+        if (ms->channels == 3)
+            e = v3(c == 0 ? e.x : 0.0f, c == 1 ? e.y : 0.0f, c == 2 ? e.z : 0.0f);
+        put(o, "    // light scattered twice or more: wisp's multiple-scattering grid J (the mean\n"
+               "    // radiance of the light that has scattered at least once, from the path\n"
+               "    // integrator) emitted as sigma_s J, isotropic (the grid's P1 term is lost);\n"
+               "    // %s value 1 stands for J = %s%s\n",
+            ms->file[c], num(f, ms->scale[c]),
+            ms->channels == 3 ? (c == 0 ? " (red)" : c == 1 ? " (green)" : " (blue)") : "");
+        put(o, "    media {\n");
+        put(o, "      method 3 intervals %d samples %d, %d aa_level %d aa_threshold %s jitter 0\n",
+            m->intervals, m->samples, m->samples, m->aa_level, num(f, m->aa_threshold));
+        put(o, "      emission %s\n", pcol(f, e));
+        /* POV-Ray averages the phase over every media on the ray, scattering
+         * or not (POVRAY.md 3.2): the same phase keeps that average */
+        if (pov.kind->pov_type != 1) {
+            put(o, "      scattering { %d, 0", pov.kind->pov_type);
+            if (pov.kind == &phase_hg)
+                put(o, " eccentricity %s", num(f, pov.p[0]));
+            put(o, " } // no scattering; the volume's phase, so POV-Ray's phase average is unchanged\n");
+        }
+        write_density(o, f, vo);
+        double sc3[3];
+        for (int a = 0; a < 3; a++)
+            sc3[a] = (double)ms->n[a] / (double)(ms->n[a] - 1);
+        put(o, "      density { // times J: node i of N at i/(N - 1) of the box\n"
+               "        density_file df3 \"%s\" interpolate 1\n"
+               "        matrix <1, 0, 0,  0, 0, 1,  0, 1, 0,  0, 0, 0>\n"
+               "        scale %s\n"
+               "        translate -1e-6 // entering samples on a near face read node 0\n"
+               "      }\n    }\n",
+            ms->file[c], pvec_d(f, sc3));
+    }
+}
+
 static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scene_volume *sv,
                          const vol_out *vo, const wisp_pov_options *opt)
 {
@@ -792,46 +895,11 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
             put(o, " extinction %s", num(f, op->extinction));
         put(o, " } // %s\n", pov.kind->title);
     }
-    put(o, "      density {\n        density_file df3 \"%s\" interpolate %d\n", vo->df3_file,
-        vo->interpolate);
-    /* The df3 keeps wisp's axis order (x fastest, then wisp y, then z), so
-     * that it reads back into wisp unchanged; POV-Ray reads its second axis
-     * as its own y, which is wisp's z: the matrix swaps them back. */
-    put(o, "        // the df3 is in wisp's axis order (x, y, z): swap its y and z into POV-Ray's\n"
-           "        matrix <1, 0, 0,  0, 0, 1,  0, 1, 0,  0, 0, 0>\n");
-    if (pl->constant) {
-        /* POV-Ray's df3 cube is half-open: a ray entering through a box
-         * face at the cube's far side (x, y or z = 1) takes its first sample
-         * there and reads 0 (POVRAY.md 6.8).  A constant grid reads the
-         * same anywhere, so its cube is made twice the box and centred on it. */
-        put(o, "        scale 2 translate -0.5 // a constant: the cube overhangs the box\n");
-    } else if (pl->resample_grid) {
-        /* The first sample of a ray entering through a face sits on the
-         * face, where E is 0 or 1 give or take rounding: the half-open cube
-         * makes that a coin toss between V[0] (or the wrapped V[0]) and 0.
-         * Moving the cube a millionth of the box towards -xyz settles it as
-         * the half-open rule means it: near faces read V[0], far faces 0
-         * (measured: POV-Ray's own render of spiral.df3 otherwise changes
-         * under a 1e-6 shift).  Samples move by 1e-6 of the box. */
-        put(o, "        translate -1e-6 // entering samples: near faces inside, far faces out\n");
-    } else {
-        /* In the box's unit cube a voxel is 1/n; the padded cube is N/n long
-         * and starts (pad - 1/2) voxels below 0, putting its sample pad + i
-         * at (i + 1/2)/n: voxel i's centre. */
-        /* interpolate 0 reads voxel i over [i/N, (i+1)/N): a .vdb grid read
-         * nearest (OpenVDB's PointSampler: the nearest centre) wants that
-         * cell centred on the voxel centre, so its cube starts pad voxels
-         * below 0, not (pad - 1/2). */
-        double shift = pl->vdb_grid && vo->interpolate == 0 ? 0.0 : 0.5;
-        double sc3[3], tr[3];
-        for (int a = 0; a < 3; a++) {
-            double n = (double)pl->n[a];
-            sc3[a] = (double)vo->dims[a] / n;
-            tr[a] = -((double)pl->pad - shift) / n;
-        }
-        put(o, "        scale %s\n        translate %s\n", pvec_d(f, sc3), pvec_d(f, tr));
-    }
-    put(o, "      }\n    }\n  }\n");
+    write_density(o, f, vo);
+    put(o, "    }\n");
+    if (vo->ms.channels)
+        write_ms_media(o, f, sc, sv, vo);
+    put(o, "  }\n");
     if (no_shadow)
         put(o, "  no_shadow // wisp: self_shadow off or shadows off\n");
     put(o, "  // after interior{}, so the density moves with the box (POV-Ray 3.7)\n");
@@ -848,6 +916,7 @@ static void free_vols(vol_out *vols, size_t n)
         free(vols[i].df3_file);
         free(vols[i].df3_path);
         free(vols[i].part_path);
+        pov_msgrid_release(&vols[i].ms);
     }
     free(vols);
 }
@@ -988,6 +1057,22 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
         sub_progress sp = {progress, user, (double)i / (double)nv, 1.0 / (double)nv};
         s = stage_volume(scene, &scene->volumes[i], &vols[i], opt, &sp);
     }
+    /* the multiple-scattering grid as emission (pov_msgrid.h) */
+    if (!s && scene->march.pov37.multiple_scattering) {
+        march_ctx mc;
+        s = pov_msgrid_build(scene, opt->time, &mc, progress, user);
+        for (size_t i = 0; i < nv && !s; i++) {
+            s = pov_msgrid_stage(ctx, &mc.volumes[i].ms, dir, stem, vols[i].name, suffix, opt->bits, &vols[i].ms);
+            for (int c = 0; !s && c < vols[i].ms.channels; c++)
+                for (size_t j = 0; j < nv && !s; j++)
+                    if (!strcmp(vols[i].ms.path[c], vols[j].df3_path) || !strcmp(vols[i].ms.path[c], path))
+                        s = wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                                      "%s: volume %s's multiple-scattering df3 %s would overwrite another "
+                                      "file of the export; rename the volume",
+                                      path, scene->volumes[i].name, vols[i].ms.file[c]);
+        }
+        march_ctx_release(&mc);
+    }
     if (!s && progress && !progress(user, 1.0))
         s = wisp_fail(ctx, WISP_STATUS_CANCELLED, "export cancelled");
 
@@ -1018,6 +1103,8 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                           vols[i].df3_path);
         else
             vols[i].staged = 0;
+        if (!s)
+            s = pov_msgrid_commit(ctx, &vols[i].ms);
     }
     if (!s && sky.staged) {
         if (rename(sky.part_path, sky.png_path) != 0)
@@ -1039,6 +1126,12 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                      vols[i].df3_path, vols[i].dims[0], vols[i].dims[1], vols[i].dims[2],
                      opt->bits, vols[i].scale);
             ctx->log(ctx->log_user, 0, msg);
+            for (int c = 0; c < vols[i].ms.channels; c++) {
+                snprintf(msg, sizeof msg, "wrote %s (%dx%dx%d multiple-scattering grid, value 1 = J %g)",
+                         vols[i].ms.path[c], vols[i].ms.n[0], vols[i].ms.n[1], vols[i].ms.n[2],
+                         vols[i].ms.scale[c]);
+                ctx->log(ctx->log_user, 0, msg);
+            }
         }
         if (sky.png_path) {
             snprintf(msg, sizeof msg, "wrote %s (%dx%d sky image map)", sky.png_path, POV_SKY_W,

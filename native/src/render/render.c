@@ -203,7 +203,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
     if (st == WISP_STATUS_OK && (mc.integrator == WISP_INTEGRATOR_PATH || mc.msgrid))
         st = march_path_prepare(&mc);
     if (st == WISP_STATUS_OK && mc.msgrid)
-        st = march_msgrid_build(&mc, scr, nthreads, scene->march.ms_res, scene->march.ms_paths, progress,
+        st = march_msgrid_build(&mc, scr, nthreads, march_msgrid_res(scene), scene->march.ms_paths, progress,
                                 user);
     if (st != WISP_STATUS_OK) {
         for (int t = 0; t < nthreads; t++)

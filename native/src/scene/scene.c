@@ -102,6 +102,7 @@ void scene_init_defaults(wisp_scene *s)
     s->march.pov37.samples = 10;
     s->march.pov37.aa_level = 3;
     s->march.pov37.aa_threshold = 0.1f;
+    s->march.pov37.multiple_scattering = 0; /* POV-Ray's single scattering */
 }
 
 void wisp_scene_destroy(wisp_scene *scene)

@@ -101,6 +101,8 @@ typedef struct march_pov37 {
     int samples;        /* default 10 */
     int aa_level;       /* default 3 */
     float aa_threshold; /* default 0.1 */
+    int multiple_scattering; /* the exact integrator's multiple-scattering grid as isotropic
+                              * emission, in the pov37 integrator and export-pov (default 0) */
 } march_pov37;
 
 /* Nodes along the longest side of the multiple-scattering grid when a

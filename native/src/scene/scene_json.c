@@ -1123,7 +1123,8 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
                                        "termination", "jitter", "skip", "cache", "pov37",
                                        "max_bounces", "seed", "multiple_scattering",
                                        "noise_target"};
-    static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold"};
+    static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold",
+                                        "multiple_scattering"};
     /* in the order of wisp_integrator */
     static const char *const integrators[] = {"exact", "pov37", "path"};
     static const char *const shadows[] = {"rays", "none", "table"};
@@ -1191,6 +1192,8 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
             st = jr_int(r, jp, "march.pov37", "aa_level", &m->pov37.aa_level, 0, 16);
         if (!st)
             st = jr_float(r, jp, "march.pov37", "aa_threshold", &m->pov37.aa_threshold, JR_NONNEG);
+        if (!st)
+            st = jr_bool(r, jp, "march.pov37", "multiple_scattering", &m->pov37.multiple_scattering);
     }
     if (st)
         return st;
