@@ -599,9 +599,117 @@ def sec_light(args, out):
                          err("grid"), cost, met(cost, 3, higher=False))),
                     ("path", "path, %d spp" % path_spp, "%.4f vs path %d spp" % (err("path"), ref_spp))],
            "single", None, "error")
-    out.append("Not measured here: wisp against Cycles' own time to the same error (Blender runs "
-               "in the Cycles test tier, not in the benchmark).\n")
     SUMMARY["light"] = {"cost": cost, "grid_mae": err("grid"), "single_mae": err("single")}
+    light_cycles(args, out)
+
+
+# The Cycles tier's scenes the benchmark times (tests/cycles/scenes), with the
+# samples per pixel of Cycles' timed renders and the volume step rate the
+# tier's references use (make_references.py).
+CYCLES_BENCH = [("sun_t3_a90", 64, 1.0), ("sun_t15_a99", 64, 1.0), ("cumulus_back", 32, 0.25)]
+PATH_LADDER = [4, 8, 16, 32, 64, 128, 256, 512, 1024]
+
+
+def light_cycles(args, out):
+    """wisp against Blender Cycles (Debian's 3.4, CPU, 2 threads, 64 volume
+    bounces) on the Cycles tier's scenes, errors against the tier's
+    converged Cycles references (the mean of two seeds):
+    - path: Cycles renders `runs` seeds at a fixed spp (one Blender session;
+      Cycles' own render time, Blender's start left out); its median MAE is
+      the error to reach; wisp path renders the smallest spp of PATH_LADDER
+      whose MAE (seed 1) is at most that, then `runs` times for its wall
+      time (the whole process: start, parse, majorants);
+    - the approximation (exact + multiple_scattering, the tier's settings):
+      its MAE and wall time, against Cycles' time for the converged
+      reference (the manifest's, per seed, when it was made) and against
+      Cycles' time to the approximation's MAE (from the timed renders,
+      MAE falling as 1/sqrt(spp))."""
+    out.append("## Light: wisp against Cycles (the Cycles tier's scenes)\n")
+    blender = shutil.which(os.environ.get("WISP_BLENDER", "blender"))
+    if not blender:
+        out.append("not available (blender is not installed)\n")
+        return
+    sys.path.insert(0, os.path.join(ROOT, "tests", "cycles"))
+    import cyclestest as ct
+    man = {(r["scene"], r["bounces"]): r for r in ct.manifest()["references"] if not r.get("renderer")}
+    runs = 3 if args.quick else args.runs
+    rows = []
+    for name, cspp, rate in CYCLES_BENCH:
+        scene = ct.load_scene(name)
+        refs = [ct.reference(name, sd, 64) for sd in (1, 2)]
+        ref = (refs[0] + refs[1]) / 2
+        ref_noise = float(np.abs(refs[0] - refs[1]).mean())
+        sp = write_scene(scene, "cyc_%s.json" % name)
+        npy = os.path.join(WORK, "cyc_%s.seed{seed}.npy" % name)
+        seeds = [str(10 + k) for k in range(runs)]
+        cmd = [blender, "-b", "--factory-startup", "-noaudio", "--python-exit-code", "1", "--python",
+               ct.CYCLES_RENDER, "--", sp, npy, "--spp", str(cspp), "--seed"] + seeds + [
+                   "--bounces", "64", "--threads", "2", "--volume-step-rate", str(rate)]
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ct.blender_env())
+        secs = [float(x) for x in re.findall(r"render ([0-9.]+) s\)", p.stdout)]
+        if p.returncode != 0 or len(secs) != runs:
+            raise Failed("blender on %s: exit %d: %s" % (name, p.returncode, p.stdout[-300:]))
+        c_mae = med([float(np.abs(np.load(npy.replace("{seed}", sd)).astype(np.float64) - ref).mean())
+                     for sd in seeds])
+        c_t = med(secs)
+        # wisp path: the smallest ladder spp that reaches Cycles' error
+        ps = json.loads(json.dumps(scene))
+        ps["march"] = {"integrator": "path", "max_bounces": 65, "seed": 1}
+        pp = write_scene(ps, "cycpath_%s.json" % name)
+        pf = os.path.join(WORK, "cycpath_%s.pfm" % name)
+        w_spp, w_mae = None, None
+        for n in PATH_LADDER:
+            run([args.wisp, "render", pp, "--threads", "2", "--quiet", "--spp", str(n), "-o", pf])
+            e = float(np.abs(read_pfm(pf) - ref).mean())
+            if e <= c_mae:
+                w_spp, w_mae = n, e
+                break
+        w_t = None
+        if w_spp:
+            tp = timed({"p": [args.wisp, "render", pp, "--threads", "2", "--quiet", "--spp", str(w_spp),
+                              "-o", pf]}, runs)
+            w_t = med(tp["p"]["t"])
+        # the approximation, the tier's settings (test_cycles.py run_approx)
+        a_s = json.loads(json.dumps(scene))
+        a_s["march"] = dict(a_s.get("march", {}), integrator="exact", multiple_scattering=True)
+        ap = write_scene(a_s, "cycapprox_%s.json" % name)
+        af = os.path.join(WORK, "cycapprox_%s.pfm" % name)
+        ta = timed({"a": [args.wisp, "render", ap, "--threads", "2", "--quiet", "--spp", "16", "-o", af]}, runs)
+        a_t = med(ta["a"]["t"])
+        a_mae = float(np.abs(read_pfm(af) - ref).mean())
+        ref_t = sum(man[(name, 64)]["seconds"]) / 2 if (name, 64) in man else None
+        ref_spp = man[(name, 64)]["spp"] if (name, 64) in man else None
+        # Cycles' time to the approximation's error: MAE ~ 1/sqrt(spp)
+        c_to_a = c_t * (c_mae / a_mae) ** 2 if a_mae > 0 else None
+        rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise))
+    out.append("80x60 pixels, 2 threads each, 64 volume bounces (wisp `max_bounces` 65).  Errors are MAE "
+               "against the tier's converged Cycles reference (mean of its two seeds; its own two-seed "
+               "noise in the table).  Cycles' times are its render call (Blender's start, about 2 s, left "
+               "out); wisp's are the whole `wisp render` process.  Medians of %d runs (Cycles: %d seeds "
+               "in one session).\n" % (runs, runs))
+    out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
+               "Cycles / path (target 5x) | approx.: time, MAE | converged Cycles (manifest) / approx. "
+               "(target 50x) | Cycles to the approx.'s MAE / approx. |")
+    out.append("|---|---:|---|---|---:|---|---:|---:|")
+    summ = []
+    for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise) in rows:
+        sp_ratio = c_t / w_t if w_t else None
+        conv = ref_t / a_t if ref_t else None
+        to_a = c_to_a / a_t if c_to_a else None
+        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %.2f s, %.4f (%s) | %s | %s |" % (
+            name, ref_noise, cspp, c_t, c_mae,
+            ("%d, %.2f s, %.4f" % (w_spp, w_t, w_mae)) if w_spp else "not reached by %d spp" % PATH_LADDER[-1],
+            ("**%.1fx** (%s)" % (sp_ratio, "met" if sp_ratio >= 5 else "missed")) if sp_ratio else "-",
+            a_t, a_mae, "MAE <= 0.02: %s" % met(a_mae, 0.02, higher=False),
+            ("**%.0fx** (%d spp, %.0f s; %s)" % (conv, ref_spp, ref_t, "met" if conv >= 50 else "missed"))
+            if conv else "-",
+            ("%.2fx" % to_a) if to_a else "-"))
+        summ.append({"scene": name, "path_speedup": sp_ratio, "approx_vs_converged": conv,
+                     "approx_vs_same_mae": to_a, "approx_mae": a_mae})
+    out.append("\nThe converged references were rendered once (tests/cycles/make_references.py) under "
+               "another load, so that column compares times from different runs; the others are "
+               "same-run ratios.\n")
+    SUMMARY["light_cycles"] = summ
 
 
 def sec_vdb(args, out):
@@ -779,7 +887,7 @@ def main():
         print("bench: wrote %s" % args.out)
 
 
-FLAGS = {"O2": "-O2", "native": "-O2 -march=native"}
+FLAGS = {"O2": "-O2", "native": "-O2 -march=native", "release": "CMake Release, -O3"}
 
 if __name__ == "__main__":
     main()
