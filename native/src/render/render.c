@@ -29,11 +29,13 @@
 #define RENDER_POLL_SECONDS 0.1
 
 /* Samples per round of a pixel with a noise target (march.noise_target):
- * the pilot that measures its spread, and the step its count grows by. */
+ * the step its count grows by, each round stratified on its own. */
 #define RENDER_ROUND 16
-#ifndef RENDER_PILOT
+/* The pilot that measures a pixel's spread: the sample variance of few
+ * skewed path samples is more often low than high, so a small pilot asks
+ * for too few samples (a 16-sample pilot left 1.37x the target's noise,
+ * 32 1.21x, 64 1.14x, at 22%, 25% and 29% of a full render's rays). */
 #define RENDER_PILOT 32
-#endif
 
 typedef struct render_poll {
     atomic_int *cancel;
@@ -78,12 +80,12 @@ static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_r
     return march_ray(mc, sc, o, d, u);
 }
 
-/* Pixel (i, j) with a noise target.  A pilot round of RENDER_ROUND
- * samples measures the spread of the pixel's grey value (r + g + b) / 3:
+/* Pixel (i, j) with a noise target.  A pilot of RENDER_PILOT samples,
+ * stratified over the pixel, measures the spread of the pixel's grey value (r + g + b) / 3:
  * from its mean m and sample variance v, N = v / (target m)^2 samples give
  * a mean of relative standard error target.  The pixel is then the mean of
  * N further samples (at least one round, rounded up to whole rounds, at
- * most spp - RENDER_ROUND), each round stratified over the pixel on its
+ * most spp - RENDER_PILOT), each round stratified over the pixel on its
  * own.  The pilot is left out of the mean: N depends on the pilot alone,
  * so the mean of the samples after it is unbiased, where stopping on the
  * samples' own running error would favour the pixels that have not yet
@@ -110,8 +112,7 @@ static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const cam
     if (var > 0.0) {
         double need = mean > 0.0 ? var / (want * want) : (double)most;
         n = need < (double)most ? RENDER_ROUND * (int)ceil(need / RENDER_ROUND) : most;
-        if (n < RENDER_ROUND)
-            n = RENDER_ROUND;
+        n = n < RENDER_ROUND ? RENDER_ROUND : n > most ? most : n;
     }
     vec3 sum = v3(0, 0, 0);
     for (int s0 = RENDER_PILOT; s0 < RENDER_PILOT + n; s0 += RENDER_ROUND) {
