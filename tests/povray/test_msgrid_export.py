@@ -17,6 +17,8 @@
   single scattering is lost (POV-Ray has no light that lights media alone):
   the mean is then the path integrator's less the sky's single scattering
   (from wisp `exact` with and without sky_light), within 5%.
+- A volume name whose grid df3 would overwrite another volume's df3 is bad
+  input: exit 2, nothing written.
 """
 import json
 import os
@@ -100,3 +102,26 @@ def test_export_carries_the_full_look(name):
           % (name, lost, r, r_single))
     assert abs(r - 1) <= 0.05
     assert r_single < 0.6
+
+
+def test_export_refuses_a_grid_name_that_overwrites_a_df3():
+    """Volumes "a" and "a_ms": a's grid file x_a_ms.df3 would be a_ms's
+    density df3.  Exit 2 naming the volume, and nothing written (an old
+    .pov stays as it was)."""
+    work = workdir("msgrid-clash")
+    doc = load_scene("msgrid_hg.json")
+    v = doc["volumes"][0]
+    a = json.loads(json.dumps(v))
+    a["name"] = "a"
+    b = json.loads(json.dumps(v))
+    b["name"] = "a_ms"
+    doc["volumes"] = [a, b]
+    pov = os.path.join(work, "x.pov")
+    with open(pov, "w") as f:
+        f.write("old")
+    p = wisp("export-pov", write_scene(work, "s.json", doc), "-o", pov, "--res", "16", check=False)
+    assert p.returncode == 2, p.stderr
+    assert "volume a's multiple-scattering df3 x_a_ms.df3" in p.stderr, p.stderr
+    assert sorted(os.listdir(work)) == ["s.json", "x.pov"], os.listdir(work)
+    with open(pov) as f:
+        assert f.read() == "old"
