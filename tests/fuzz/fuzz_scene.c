@@ -81,6 +81,12 @@ static void coarsen_march(wisp_scene *s)
         m->pov37.intervals = 2;
     if (m->pov37.aa_level > 2)
         m->pov37.aa_level = 2;
+    /* the multiple-scattering grid (exact, or pov37 with its
+     * multiple_scattering, which takes the default res when none is set) */
+    if (m->ms_res > 4 || (m->ms_res == 0 && m->pov37.multiple_scattering))
+        m->ms_res = 4;
+    if (m->ms_paths > 2)
+        m->ms_paths = 2;
 }
 
 static bool render_is_small(const wisp_scene *s)
