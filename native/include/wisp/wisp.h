@@ -727,7 +727,7 @@ WISP_API void wisp_scene_image_view(const wisp_scene *scene, double *exposure, w
  * Counts are totals over all threads and samples (identical for any thread
  * count); seconds is wall-clock time of the render call. */
 typedef struct wisp_render_stats {
-    uint64_t camera_rays;     /* primary rays: width * height * spp */
+    uint64_t camera_rays;     /* primary rays: width * height * spp, fewer with march.noise_target */
     uint64_t shadow_rays;     /* rays towards lights (from volume samples and solids) */
     uint64_t density_samples; /* density evaluations, view and shadow rays together */
     double seconds;
@@ -763,7 +763,10 @@ typedef struct wisp_pov_options {
 WISP_API void wisp_pov_options_default(wisp_pov_options *opt);
 /* Writes path (.pov) and one df3 per volume beside it, named
  * <pov stem>_<volume name>[_<frame>].df3, plus <pov stem>_sky[_<frame>].png
- * when the background is a sky.  Each file written atomically; the df3s and
+ * when the background is a sky, plus <pov stem>_<volume name>_ms[_r|_g|_b]
+ * [_<frame>].df3 per scattering volume when the scene's
+ * march.pov37.multiple_scattering is on (the multiple-scattering grid as
+ * emitting media, docs/povray.md).  Each file written atomically; the df3s and
  * the sky are staged and renamed into place before the .pov is committed, so
  * a failure or a cancel (progress returning false) leaves none of them.
  *

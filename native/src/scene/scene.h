@@ -101,6 +101,8 @@ typedef struct march_pov37 {
     int samples;        /* default 10 */
     int aa_level;       /* default 3 */
     float aa_threshold; /* default 0.1 */
+    int multiple_scattering; /* the exact integrator's multiple-scattering grid as isotropic
+                              * emission, in the pov37 integrator and export-pov (default 0) */
 } march_pov37;
 
 /* Nodes along the longest side of the multiple-scattering grid when a
@@ -118,6 +120,8 @@ typedef struct march_settings {
     int ms_res;                 /* exact: multiple-scattering light grid (march_msgrid.h),
                                  * nodes along the longest side; 0: single scattering */
     int ms_paths;               /* exact: paths per grid node */
+    float noise_target;         /* relative standard error at which a pixel stops taking
+                                 * samples (render.c), in [0, 1); 0: every pixel takes spp */
     float step;                 /* view step, metres; 0 = auto from the bounds */
     float shadow_step;          /* shadow-ray step; 0 = auto */
     march_shadows shadows;

@@ -1153,8 +1153,10 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
 {
     static const char *const keys[] = {"integrator", "step", "shadow_step", "shadows", "table_res",
                                        "termination", "jitter", "skip", "cache", "pov37",
-                                       "max_bounces", "seed", "multiple_scattering"};
-    static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold"};
+                                       "max_bounces", "seed", "multiple_scattering",
+                                       "noise_target"};
+    static const char *const pkeys[] = {"intervals", "samples", "aa_level", "aa_threshold",
+                                        "multiple_scattering"};
     /* in the order of wisp_integrator */
     static const char *const integrators[] = {"exact", "pov37", "path"};
     static const char *const shadows[] = {"rays", "none", "table"};
@@ -1190,6 +1192,9 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
         if (!st)
             m->seed = (unsigned)seed;
     }
+    if (!st)
+        st = jr_float(r, jm, "march", "noise_target", &m->noise_target,
+                      (jr_range){0, 1, 0, 1, "a relative standard error; 0 takes every sample"});
     /* multiple_scattering: true, false, or {"res": R, "paths": N} */
     const cJSON *jo = jr_get(jm, "multiple_scattering");
     if (!st && jo) {
@@ -1219,6 +1224,8 @@ static wisp_status read_march(const json_reader *r, const cJSON *jm, wisp_scene 
             st = jr_int(r, jp, "march.pov37", "aa_level", &m->pov37.aa_level, 0, 16);
         if (!st)
             st = jr_float(r, jp, "march.pov37", "aa_threshold", &m->pov37.aa_threshold, JR_NONNEG);
+        if (!st)
+            st = jr_bool(r, jp, "march.pov37", "multiple_scattering", &m->pov37.multiple_scattering);
     }
     if (st)
         return st;
