@@ -10,3 +10,17 @@ set_tests_properties(abi.install PROPERTIES LABELS unit)
 add_test(NAME abi.layers
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(abi.layers PROPERTIES LABELS unit)
+# Only native/src/api/ defines or is allowed to call wisp.h's functions: nm
+# over every object of the layers below it.
+file(GLOB wisp_layer_dirs LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/native/src/*)
+set(wisp_lower_objects)
+foreach(dir ${wisp_layer_dirs})
+  get_filename_component(layer ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND NOT layer STREQUAL "api" AND TARGET wisp_${layer})
+    list(APPEND wisp_lower_objects "${layer}=$<JOIN:$<TARGET_OBJECTS:wisp_${layer}>,:>")
+  endif()
+endforeach()
+add_test(NAME abi.boundary
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.py
+          ${PROJECT_SOURCE_DIR}/native/include/wisp/wisp.h ${wisp_lower_objects})
+set_tests_properties(abi.boundary PROPERTIES LABELS unit)

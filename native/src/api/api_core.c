@@ -6,20 +6,7 @@
 
 #include "context.h"
 
-const char *wisp_status_string(wisp_status status)
-{
-    switch (status) {
-    case WISP_STATUS_OK: return "ok";
-    case WISP_STATUS_INVALID_ARGUMENT: return "invalid argument";
-    case WISP_STATUS_OUT_OF_MEMORY: return "out of memory";
-    case WISP_STATUS_IO: return "input/output error";
-    case WISP_STATUS_PARSE: return "malformed input";
-    case WISP_STATUS_CANCELLED: return "cancelled";
-    case WISP_STATUS_UNSUPPORTED: return "not supported by this build";
-    case WISP_STATUS_INTERNAL: return "internal error";
-    }
-    return "unknown status";
-}
+const char *wisp_status_string(wisp_status status) { return status_text(status); }
 
 uint32_t wisp_version_number(void) { return WISP_VERSION_NUMBER; }
 const char *wisp_version_string(void) { return WISP_VERSION_STRING; }
@@ -54,4 +41,4 @@ void wisp_context_set_log(wisp_context *ctx, wisp_log_fn fn, void *user)
     }
 }
 
-const char *wisp_context_last_error(const wisp_context *ctx) { return ctx ? ctx->error : ""; }
+const char *wisp_context_last_error(const wisp_context *ctx) { return context_error(ctx); }

@@ -1,61 +1,15 @@
-/* api_grid.c: the API boundary for wisp_grid (a dense float grid, x fastest)
- * and its overflow- and limit-checked allocation (STYLE.md 9). */
+/* api_grid.c: the API boundary for wisp_grid (a dense float grid, x fastest;
+ * grid.c allocates it, overflow- and limit-checked, STYLE.md 9), the bake
+ * (bake.c) and the grid files: df3 (df3.c) and OpenVDB (vdb_loader.c). */
 #include <stdlib.h>
 #include <math.h>
 #include <string.h>
 
 #include "context.h"
+#include "df3.h"
 #include "grid.h"
-
-wisp_status grid_check_size(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
-                            size_t *bytes)
-{
-    size_t n, b;
-    size_t limit = wisp_alloc_limit();
-    if (!wisp_mul3_size(nx, ny, nz, &n) || __builtin_mul_overflow(n, sizeof(float), &b))
-        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY,
-                         "%s: a %zu x %zu x %zu float grid needs more bytes than a size_t holds "
-                         "(limit %zu bytes)",
-                         what, nx, ny, nz, limit);
-    if (b > limit)
-        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY,
-                         "%s: a %zu x %zu x %zu float grid needs %zu bytes, above the limit of "
-                         "%zu bytes (3/4 of physical memory, or WISP_MAX_ALLOC)",
-                         what, nx, ny, nz, b, limit);
-    *bytes = b;
-    return WISP_STATUS_OK;
-}
-
-wisp_status grid_alloc(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
-                       wisp_grid **out)
-{
-    size_t bytes = 0; /* set by grid_check_size; 0 keeps -Wmaybe-uninitialized quiet */
-    *out = NULL;
-    wisp_status s = grid_check_size(ctx, nx, ny, nz, what, &bytes);
-    if (s != WISP_STATUS_OK)
-        return s;
-    wisp_grid *g = calloc(1, sizeof *g);
-    /* calloc: the zero fill is the empty grid's value and costs nothing
-     * extra for fresh pages. */
-    float *data = calloc(bytes ? bytes / sizeof(float) : 1, sizeof(float));
-    if (!g || !data) {
-        free(g);
-        free(data);
-        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "%s: cannot allocate %zu bytes", what,
-                         bytes);
-    }
-    g->ctx = ctx;
-    g->dims[0] = nx;
-    g->dims[1] = ny;
-    g->dims[2] = nz;
-    for (int a = 0; a < 3; a++) {
-        g->min[a] = 0.0;
-        g->max[a] = 1.0;
-    }
-    g->data = data;
-    *out = g;
-    return WISP_STATUS_OK;
-}
+#include "vdb_module.h"
+#include "volume.h"
 
 wisp_status wisp_grid_create(wisp_context *ctx, size_t nx, size_t ny, size_t nz, wisp_grid **out)
 {
@@ -67,13 +21,7 @@ wisp_status wisp_grid_create(wisp_context *ctx, size_t nx, size_t ny, size_t nz,
     return grid_alloc(ctx, nx, ny, nz, "wisp_grid_create", out);
 }
 
-void wisp_grid_destroy(wisp_grid *grid)
-{
-    if (!grid)
-        return;
-    free(grid->data);
-    free(grid);
-}
+void wisp_grid_destroy(wisp_grid *grid) { grid_destroy(grid); }
 
 void wisp_grid_dims(const wisp_grid *grid, size_t dims[3])
 {
@@ -108,16 +56,57 @@ size_t wisp_grid_byte_size(size_t nx, size_t ny, size_t nz)
     return b;
 }
 
-void grid_dims_for_res(const double bmin[3], const double bmax[3], int res, size_t n[3])
+/* ---- baking (bake.c) ------------------------------------------------------ */
+
+wisp_status wisp_bake(const wisp_volume *volume, size_t nx, size_t ny, size_t nz, double t,
+                      wisp_progress_fn progress, void *user, wisp_grid **out)
 {
-    double ext[3], longest = 0.0;
-    for (int a = 0; a < 3; a++) {
-        ext[a] = bmax[a] - bmin[a];
-        if (ext[a] > longest)
-            longest = ext[a];
-    }
-    for (int a = 0; a < 3; a++) {
-        double k = longest > 0.0 ? floor(res * ext[a] / longest + 0.5) : 1.0;
-        n[a] = k < 1.0 ? 1 : (size_t)k;
-    }
+    return volume_bake(volume, nx, ny, nz, t, progress, user, out);
+}
+
+wisp_status wisp_bake_into(const wisp_volume *volume, size_t nx, size_t ny, size_t nz, double t,
+                           wisp_progress_fn progress, void *user, float *out)
+{
+    return volume_bake_into(volume, nx, ny, nz, t, progress, user, out);
+}
+
+/* ---- df3 files (df3.c) ---------------------------------------------------- */
+
+void wisp_df3_options_default(wisp_df3_options *opt) { df3_options_default(opt); }
+
+wisp_status wisp_grid_write_df3(const wisp_grid *grid, const char *path,
+                                const wisp_df3_options *opt)
+{
+    return df3_write(grid, path, opt);
+}
+
+wisp_status wisp_grid_read_df3(wisp_context *ctx, const char *path, wisp_grid **out)
+{
+    return df3_read(ctx, path, out);
+}
+
+/* ---- OpenVDB files (vdb_loader.c) ----------------------------------------- */
+
+bool wisp_has_openvdb(void) { return vdb_available(); }
+
+wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path)
+{
+    return vdb_grid_write(grid, path);
+}
+
+wisp_status wisp_grid_read_vdb_grid(wisp_context *ctx, const char *path,
+                                    const wisp_vdb_read_options *opt, wisp_grid **out)
+{
+    return vdb_grid_read(ctx, path, opt, out);
+}
+
+wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, wisp_grid **out)
+{
+    return vdb_grid_read(ctx, path, NULL, out);
+}
+
+wisp_status wisp_vdb_list_grids(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
+                                size_t cap, size_t *count)
+{
+    return vdb_grid_list(ctx, path, out, cap, count);
 }

@@ -1,4 +1,5 @@
-/* api_image.c: the API boundary of the HDR and view-transform image calls:
+/* api_image.c: the API boundary of the image calls: the image object, PNG
+ * and PFM files, and the HDR and view-transform calls:
  * OpenEXR writing and reading (io_exr.c), PNG through a view transform
  * (io_png.c, view.c) and the view curve itself.  Arguments are checked
  * here; the writers assume them valid. */
@@ -45,4 +46,40 @@ wisp_status wisp_image_write_png_view(const wisp_image *image, const char *path,
                          "%s: exposure %g is not a finite number of EV in [-%g, %g]", path, exposure,
                          VIEW_EXPOSURE_MAX, VIEW_EXPOSURE_MAX);
     return image_write_png_view(image, path, bits, exposure, view);
+}
+
+/* ---- the image object (image.c) and its PNG and PFM files (io_png.c,
+ * io_pfm.c) ------------------------------------------------------------- */
+
+wisp_status wisp_image_create(wisp_context *ctx, int width, int height, wisp_image **out)
+{
+    if (!out)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "wisp_image_create: out is NULL");
+    return image_alloc(ctx, width, height, out);
+}
+
+void wisp_image_destroy(wisp_image *image) { image_destroy(image); }
+int wisp_image_width(const wisp_image *image) { return image ? image->width : 0; }
+int wisp_image_height(const wisp_image *image) { return image ? image->height : 0; }
+float *wisp_image_pixels(wisp_image *image) { return image ? image->pixels : NULL; }
+const float *wisp_image_pixels_const(const wisp_image *image) { return image ? image->pixels : NULL; }
+
+wisp_status wisp_image_write_png(const wisp_image *image, const char *path, int bits, bool linear)
+{
+    return image_write_png(image, path, bits, linear);
+}
+
+wisp_status wisp_image_read_png(wisp_context *ctx, const char *path, bool srgb, wisp_image **out)
+{
+    return image_read_png(ctx, path, srgb, out);
+}
+
+wisp_status wisp_image_write_pfm(const wisp_image *image, const char *path)
+{
+    return image_write_pfm(image, path);
+}
+
+wisp_status wisp_image_read_pfm(wisp_context *ctx, const char *path, wisp_image **out)
+{
+    return image_read_pfm(ctx, path, out);
 }

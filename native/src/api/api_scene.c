@@ -92,6 +92,8 @@ wisp_status wisp_scene_parse(wisp_context *ctx, const char *json, const char *ba
                             name ? name : "<string>", NULL, out);
 }
 
+void wisp_scene_destroy(wisp_scene *scene) { scene_destroy(scene); }
+
 size_t wisp_scene_volume_count(const wisp_scene *scene) { return scene ? scene->volume_count : 0; }
 
 const wisp_volume *wisp_scene_volume(const wisp_scene *scene, size_t index)

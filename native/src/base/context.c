@@ -1,4 +1,5 @@
-/* context.c: the root context's error message, thread count and limits. */
+/* context.c: the root context's error message, the status texts, thread
+ * count and limits. */
 #include "context.h"
 
 #include <omp.h>
@@ -21,6 +22,23 @@ wisp_status wisp_fail(wisp_context *ctx, wisp_status status, const char *fmt, ..
     }
     return status;
 }
+
+const char *status_text(wisp_status status)
+{
+    switch (status) {
+    case WISP_STATUS_OK: return "ok";
+    case WISP_STATUS_INVALID_ARGUMENT: return "invalid argument";
+    case WISP_STATUS_OUT_OF_MEMORY: return "out of memory";
+    case WISP_STATUS_IO: return "input/output error";
+    case WISP_STATUS_PARSE: return "malformed input";
+    case WISP_STATUS_CANCELLED: return "cancelled";
+    case WISP_STATUS_UNSUPPORTED: return "not supported by this build";
+    case WISP_STATUS_INTERNAL: return "internal error";
+    }
+    return "unknown status";
+}
+
+const char *context_error(const wisp_context *ctx) { return ctx ? ctx->error : ""; }
 
 void wisp_clear_error(wisp_context *ctx)
 {

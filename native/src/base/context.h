@@ -17,6 +17,10 @@ struct wisp_context {
  * that callers can write: return wisp_fail(ctx, WISP_STATUS_IO, "%s: ...", path); */
 wisp_status wisp_fail(wisp_context *ctx, wisp_status status, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+/* The message of the last failed call on ctx ("" if none or ctx is NULL). */
+const char *context_error(const wisp_context *ctx);
+/* Static English text for a status (wisp_status_string). */
+const char *status_text(wisp_status status);
 /* Clears the last error. */
 void wisp_clear_error(wisp_context *ctx);
 /* Number of threads to use for ctx (resolves 0 to the core count). */

@@ -59,6 +59,9 @@ struct wisp_grid {
 wisp_status grid_alloc(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,
                        wisp_grid **out);
 
+/* Frees a grid and its data; NULL is a no-op. */
+void grid_destroy(wisp_grid *grid);
+
 /* Checks that an nx*ny*nz float grid fits wisp_alloc_limit() without
  * allocating; *bytes gets its size.  Same messages as grid_alloc. */
 wisp_status grid_check_size(wisp_context *ctx, size_t nx, size_t ny, size_t nz, const char *what,

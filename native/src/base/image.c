@@ -1,4 +1,4 @@
-/* image.c: wisp_image: creation with size checks, access, and the sRGB and
+/* image.c: wisp_image: creation with size checks, release, and the sRGB and
  * quantisation rules every encoder uses. */
 #include "image.h"
 
@@ -61,22 +61,10 @@ uint32_t image_quantise(float x, uint32_t max)
     return (uint32_t)floor((double)x * (double)max + 0.5);
 }
 
-wisp_status wisp_image_create(wisp_context *ctx, int width, int height, wisp_image **out)
-{
-    if (!out)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "wisp_image_create: out is NULL");
-    return image_alloc(ctx, width, height, out);
-}
-
-void wisp_image_destroy(wisp_image *image)
+void image_destroy(wisp_image *image)
 {
     if (image) {
         free(image->pixels);
         free(image);
     }
 }
-
-int wisp_image_width(const wisp_image *image) { return image ? image->width : 0; }
-int wisp_image_height(const wisp_image *image) { return image ? image->height : 0; }
-float *wisp_image_pixels(wisp_image *image) { return image ? image->pixels : NULL; }
-const float *wisp_image_pixels_const(const wisp_image *image) { return image ? image->pixels : NULL; }

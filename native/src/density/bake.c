@@ -17,6 +17,7 @@
 #include "density.h"
 #include "density_util.h"
 #include "grid.h"
+#include "volume.h"
 
 /* The x-coordinates of a row are the same for every row: computed once.
  * Rows go through the model's batch form, which equals per-point density
@@ -28,7 +29,7 @@ static void bake_row(const wisp_volume *v, size_t nx, const float *xs, float y, 
         ys[i] = y;
         zs[i] = z;
     }
-    wisp_volume_density_batch(v, nx, xs, ys, zs, t, out);
+    volume_density_batch(v, nx, xs, ys, zs, t, out);
 }
 
 /* Floats per cache line (64 bytes on every target wisp runs on). */
@@ -149,13 +150,13 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
     return WISP_STATUS_OK;
 }
 
-wisp_status wisp_bake_into(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
+wisp_status volume_bake_into(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
                            wisp_progress_fn progress, void *user, float *out)
 {
     return bake_run(v, nx, ny, nz, t, progress, user, out, 1);
 }
 
-wisp_status wisp_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
+wisp_status volume_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
                       wisp_progress_fn progress, void *user, wisp_grid **out)
 {
     if (!out)
@@ -171,10 +172,10 @@ wisp_status wisp_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, dou
         return s;
     s = bake_run(v, nx, ny, nz, t, progress, user, g->data, 0);
     if (s != WISP_STATUS_OK) {
-        wisp_grid_destroy(g);
+        grid_destroy(g);
         return s;
     }
-    wisp_volume_get_bounds(v, g->min, g->max);
+    volume_get_bounds(v, g->min, g->max);
     *out = g;
     return WISP_STATUS_OK;
 }

@@ -24,11 +24,12 @@
 
 #include "atomic_file.h"
 #include "context.h"
+#include "df3.h"
 #include "grid.h"
 
 #define DF3_MAX_DIM 65535u
 
-void wisp_df3_options_default(wisp_df3_options *opt)
+void df3_options_default(wisp_df3_options *opt)
 {
     if (!opt)
         return;
@@ -158,7 +159,7 @@ static void encode_row32(const float *src, size_t n, double k, unsigned char *ds
  * to atomic_file's fsync.) */
 #define DF3_WRITE_BYTES ((size_t)4 << 20)
 
-wisp_status wisp_grid_write_df3(const wisp_grid *grid, const char *path,
+wisp_status df3_write(const wisp_grid *grid, const char *path,
                                 const wisp_df3_options *opt)
 {
     if (!grid)
@@ -167,7 +168,7 @@ wisp_status wisp_grid_write_df3(const wisp_grid *grid, const char *path,
     if (!path || !*path)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "write df3: the path is empty");
     wisp_df3_options o;
-    wisp_df3_options_default(&o);
+    df3_options_default(&o);
     if (opt)
         o = *opt;
     if (o.bits != 8 && o.bits != 16 && o.bits != 32)
@@ -257,7 +258,7 @@ wisp_status wisp_grid_write_df3(const wisp_grid *grid, const char *path,
     return atomic_file_commit(ctx, &f);
 }
 
-wisp_status wisp_grid_read_df3(wisp_context *ctx, const char *path, wisp_grid **out)
+wisp_status df3_read(wisp_context *ctx, const char *path, wisp_grid **out)
 {
     if (!out)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "read df3: out is NULL");
@@ -321,7 +322,7 @@ wisp_status wisp_grid_read_df3(wisp_context *ctx, const char *path, wisp_grid **
     unsigned char *buf = malloc(slice_bytes ? slice_bytes : 1);
     if (!buf) {
         fclose(fp);
-        wisp_grid_destroy(g);
+        grid_destroy(g);
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "%s: cannot allocate a %zu-byte slice",
                          path, slice_bytes);
     }
@@ -330,7 +331,7 @@ wisp_status wisp_grid_read_df3(wisp_context *ctx, const char *path, wisp_grid **
             int e = ferror(fp) ? errno : 0;
             free(buf);
             fclose(fp);
-            wisp_grid_destroy(g);
+            grid_destroy(g);
             return wisp_fail(ctx, e ? WISP_STATUS_IO : WISP_STATUS_PARSE,
                              "%s: df3 data ends early in slice z = %zu%s%s", path, z,
                              e ? ": " : "", e ? strerror(e) : "");

@@ -348,7 +348,7 @@ wisp_status image_read_exr(wisp_context *ctx, const char *path, wisp_image **out
         if (s != WISP_STATUS_OK) {
             /* the size came from the file: name it */
             char why[256];
-            snprintf(why, sizeof why, "%s", wisp_context_last_error(ctx));
+            snprintf(why, sizeof why, "%s", context_error(ctx));
             s = wisp_fail(ctx, s, "%s: %s", path, why);
         }
     }
@@ -362,7 +362,7 @@ wisp_status image_read_exr(wisp_context *ctx, const char *path, wisp_image **out
         exr_finish(&ex);
     fclose(fp);
     if (s != WISP_STATUS_OK) {
-        wisp_image_destroy(im);
+        image_destroy(im);
         return s;
     }
     *out = im;

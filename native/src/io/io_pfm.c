@@ -28,7 +28,7 @@ static float get32(const unsigned char *b, int little)
     return v;
 }
 
-wisp_status wisp_image_write_pfm(const wisp_image *image, const char *path)
+wisp_status image_write_pfm(const wisp_image *image, const char *path)
 {
     if (!image || !path)
         return wisp_fail(image ? image->ctx : NULL, WISP_STATUS_INVALID_ARGUMENT,
@@ -77,7 +77,7 @@ static int pfm_token(FILE *fp, char *buf, size_t n)
     return k > 0; /* the single whitespace after the scale has been consumed */
 }
 
-wisp_status wisp_image_read_pfm(wisp_context *ctx, const char *path, wisp_image **out)
+wisp_status image_read_pfm(wisp_context *ctx, const char *path, wisp_image **out)
 {
     if (!path || !out)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
@@ -121,7 +121,7 @@ wisp_status wisp_image_read_pfm(wisp_context *ctx, const char *path, wisp_image 
     free(row);
     fclose(fp);
     if (!ok) {
-        wisp_image_destroy(im);
+        image_destroy(im);
         return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: truncated PFM data", path);
     }
     *out = im;

@@ -109,7 +109,7 @@ wisp_status image_write_png_view(const wisp_image *image, const char *path, int 
     return atomic_file_commit(ctx, &f);
 }
 
-wisp_status wisp_image_write_png(const wisp_image *image, const char *path, int bits, bool linear)
+wisp_status image_write_png(const wisp_image *image, const char *path, int bits, bool linear)
 {
     if (!image || !path)
         return wisp_fail(image ? image->ctx : NULL, WISP_STATUS_INVALID_ARGUMENT,
@@ -213,7 +213,7 @@ static int png_decode(FILE *fp, png_read_job *job)
     return 1;
 }
 
-wisp_status wisp_image_read_png(wisp_context *ctx, const char *path, bool srgb, wisp_image **out)
+wisp_status image_read_png(wisp_context *ctx, const char *path, bool srgb, wisp_image **out)
 {
     if (!path || !out)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
@@ -233,7 +233,7 @@ wisp_status wisp_image_read_png(wisp_context *ctx, const char *path, bool srgb, 
     fclose(fp);
     free(job.row);
     if (!ok) {
-        wisp_image_destroy(job.image);
+        image_destroy(job.image);
         if (job.status != WISP_STATUS_OK)
             return job.status;
         return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: corrupt or truncated PNG%s%s", path,

@@ -1,5 +1,7 @@
-/* vdb_loader.c: wisp_has_openvdb, wisp_grid_write_vdb, wisp_grid_read_vdb[_grid]
- * and wisp_vdb_list_grids through the OpenVDB module (vdb_module.h), opened once, on first use.
+/* vdb_loader.c: what wisp_has_openvdb, wisp_grid_write_vdb,
+ * wisp_grid_read_vdb[_grid] and wisp_vdb_list_grids do (vdb_available,
+ * vdb_grid_write, vdb_grid_read, vdb_grid_list), through the OpenVDB module
+ * (vdb_module.h), opened once, on first use.
  *
  * Where the module is looked for, in order: $WISP_VDB_MODULE (a path); the
  * folder of the libwisp that holds this code (dladdr: the installed or
@@ -23,7 +25,7 @@
 static const vdb_host host = {
     .fail = wisp_fail,
     .grid_alloc = grid_alloc,
-    .grid_destroy = wisp_grid_destroy,
+    .grid_destroy = grid_destroy,
     .file_open = atomic_file_open,
     .file_commit = atomic_file_commit,
     .file_abort = atomic_file_abort,
@@ -99,9 +101,9 @@ static const vdb_module *get(void)
 
 const vdb_module *vdb_module_get(void) { return get(); }
 
-bool wisp_has_openvdb(void) { return get() != NULL; }
+bool vdb_available(void) { return get() != NULL; }
 
-wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path)
+wisp_status vdb_grid_write(const wisp_grid *grid, const char *path)
 {
     if (!grid)
         return WISP_STATUS_INVALID_ARGUMENT;
@@ -112,7 +114,7 @@ wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path)
     return m->write(&host, grid, path);
 }
 
-wisp_status wisp_grid_read_vdb_grid(wisp_context *ctx, const char *path,
+wisp_status vdb_grid_read(wisp_context *ctx, const char *path,
                                     const wisp_vdb_read_options *opt, wisp_grid **out)
 {
     if (out)
@@ -124,12 +126,7 @@ wisp_status wisp_grid_read_vdb_grid(wisp_context *ctx, const char *path,
     return m->read(&host, ctx, path, opt, out);
 }
 
-wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, wisp_grid **out)
-{
-    return wisp_grid_read_vdb_grid(ctx, path, NULL, out);
-}
-
-wisp_status wisp_vdb_list_grids(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
+wisp_status vdb_grid_list(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
                                 size_t cap, size_t *count)
 {
     if (!count || (cap && !out))

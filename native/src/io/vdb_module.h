@@ -59,6 +59,16 @@ typedef struct vdb_module {
  * libwisp only, the module itself never calls it). */
 const vdb_module *vdb_module_get(void);
 
+/* What wisp.h's wisp_has_openvdb, wisp_grid_write_vdb,
+ * wisp_grid_read_vdb_grid and wisp_vdb_list_grids do, with their contracts
+ * (vdb_loader.c; opt NULL reads "density"). */
+bool vdb_available(void);
+wisp_status vdb_grid_write(const wisp_grid *grid, const char *path);
+wisp_status vdb_grid_read(wisp_context *ctx, const char *path, const wisp_vdb_read_options *opt,
+                          wisp_grid **out);
+wisp_status vdb_grid_list(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
+                          size_t cap, size_t *count);
+
 /* The module's one exported symbol (VDB_MODULE_ENTRY). */
 typedef const vdb_module *(*vdb_module_entry_fn)(void);
 

@@ -8,6 +8,7 @@
 #include "context.h"
 #include "density.h"
 #include "grid.h"
+#include "volume.h"
 
 
 /* A grid volume is cached when the float sampler reads it as the model
@@ -16,9 +17,9 @@
 static int grid_cacheable(const wisp_volume *v)
 {
     double mode = 1.0, mult = 1.0;
-    if (wisp_volume_get_param(v, "interpolate", &mode) != WISP_STATUS_OK || mode < 0.5)
+    if (volume_get_param(v, "interpolate", &mode) != WISP_STATUS_OK || mode < 0.5)
         return 0;
-    if (wisp_volume_get_param(v, "density", &mult) != WISP_STATUS_OK || !(mult >= 0.0) ||
+    if (volume_get_param(v, "density", &mult) != WISP_STATUS_OK || !(mult >= 0.0) ||
         !isfinite(mult))
         return 0;
     if (v->bounds_shape != WISP_BOUNDS_BOX || !v->grid)
@@ -67,7 +68,7 @@ static wisp_status build_vdb_grid(march_cache *c, const wisp_volume *v)
     if (!total)
         return WISP_STATUS_OK;
     double mult = 1.0;
-    wisp_volume_get_param(v, "density", &mult);
+    volume_get_param(v, "density", &mult);
     float *node = malloc(total * sizeof *node);
     if (!node)
         return WISP_STATUS_OK; /* too big for this machine: the model reads the grid itself */
@@ -104,7 +105,7 @@ static wisp_status build_grid(march_cache *c, const wisp_volume *v)
     if (!total)
         return WISP_STATUS_OK;
     double mult = 1.0;
-    wisp_volume_get_param(v, "density", &mult);
+    volume_get_param(v, "density", &mult);
     float *node = malloc(total * sizeof *node);
     if (!node)
         return WISP_STATUS_OK; /* too big for this machine: the model reads the grid itself */
@@ -164,7 +165,7 @@ static wisp_status build_procedural(march_cache *c, const wisp_volume *v, int re
         return WISP_STATUS_OK; /* the model is used instead */
     }
     poll_only p = {progress, user};
-    wisp_status s = wisp_bake_into(v, n[0], n[1], n[2], t, poll_fn, &p, baked);
+    wisp_status s = volume_bake_into(v, n[0], n[1], n[2], t, poll_fn, &p, baked);
     if (s != WISP_STATUS_OK) {
         free(baked);
         free(node);

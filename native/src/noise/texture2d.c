@@ -18,7 +18,7 @@ static void copy3(float o[3], const float c[3])
  * is even.  floor (not the thesis's (int) cast, which truncates towards 0)
  * keeps the pattern regular across s = 0 and t = 0.  The parity is taken in
  * double so that large n s cannot overflow an int. */
-void wisp_texture_checker(float s, float t, float n, const float c1[3], const float c2[3],
+void texture2d_checker(float s, float t, float n, const float c1[3], const float c2[3],
                           float rgb_out[3])
 {
     if (!rgb_out)
@@ -36,7 +36,7 @@ void wisp_texture_checker(float s, float t, float n, const float c1[3], const fl
     copy3(rgb_out, floor(half) == half ? c1 : c2);
 }
 
-void wisp_gardner_desc_default(wisp_gardner_desc *desc)
+void texture2d_gardner_default(wisp_gardner_desc *desc)
 {
     if (!desc)
         return;
@@ -130,13 +130,13 @@ static float gardner_threshold(float coverage, float w)
     return q0 + (u - (float)k) * (q1 - q0);
 }
 
-void wisp_texture_gardner(const wisp_gardner_desc *desc, float s, float t, float rgb_out[3])
+void texture2d_gardner(const wisp_gardner_desc *desc, float s, float t, float rgb_out[3])
 {
     if (!rgb_out)
         return;
     wisp_gardner_desc def;
     if (!desc) {
-        wisp_gardner_desc_default(&def);
+        texture2d_gardner_default(&def);
         desc = &def;
     }
     int terms = desc->terms < 1 ? 1 : desc->terms > 16 ? 16 : desc->terms;

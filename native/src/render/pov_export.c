@@ -49,9 +49,12 @@
 #include "atomic_file.h"
 #include "context.h"
 #include "density.h"
+#include "df3.h"
 #include "grid.h"
+#include "image.h"
 #include "shape.h"
 #include "sky.h"
+#include "volume.h"
 
 /* ---- number formatting ------------------------------------------------- */
 
@@ -240,17 +243,17 @@ static wisp_status sample_grid_volume(const wisp_volume *v, vol_out *vo, sub_pro
     wisp_context *ctx = v->ctx;
     const size_t *n = vo->plan.n;
     wisp_grid *g = NULL;
-    wisp_status s = wisp_grid_create(ctx, n[0], n[1], n[2], &g);
+    wisp_status s = grid_alloc(ctx, n[0], n[1], n[2], "wisp_grid_create", &g);
     if (s)
         return s;
-    float *data = wisp_grid_data(g);
+    float *data = g->data;
     double mult = 1.0;
-    if (wisp_volume_get_param(v, "density", &mult) != WISP_STATUS_OK)
+    if (volume_get_param(v, "density", &mult) != WISP_STATUS_OK)
         mult = 1.0;
     const double *lo = vo->plan.bmin, *hi = vo->plan.bmax;
     for (size_t k = 0; k < n[2]; k++) {
         if (!sub_progress_fn(sp, (double)k / (double)n[2])) {
-            wisp_grid_destroy(g);
+            grid_destroy(g);
             return wisp_fail(ctx, WISP_STATUS_CANCELLED, "export cancelled");
         }
         for (size_t j = 0; j < n[1]; j++)
@@ -283,18 +286,18 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
     const size_t p = (size_t)vo->plan.pad;
     const size_t N[3] = {n[0] + 2 * p, n[1] + 2 * p, n[2] + 2 * p};
     wisp_grid *g = NULL;
-    wisp_status s = wisp_grid_create(ctx, N[0], N[1], N[2], &g);
+    wisp_status s = grid_alloc(ctx, N[0], N[1], N[2], "wisp_grid_create", &g);
     if (s)
         return s;
-    float *data = wisp_grid_data(g);
+    float *data = g->data;
     double mult = 1.0;
-    if (wisp_volume_get_param(v, "density", &mult) != WISP_STATUS_OK)
+    if (volume_get_param(v, "density", &mult) != WISP_STATUS_OK)
         mult = 1.0;
     const float bg = (float)(v->grid_background * mult);
     const double *lo = vo->plan.bmin, *hi = vo->plan.bmax;
     for (size_t k = 0; k < N[2]; k++) {
         if (!sub_progress_fn(sp, (double)k / (double)N[2])) {
-            wisp_grid_destroy(g);
+            grid_destroy(g);
             return wisp_fail(ctx, WISP_STATUS_CANCELLED, "export cancelled");
         }
         for (size_t j = 0; j < N[1]; j++)
@@ -324,7 +327,7 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
 
 static int is_grid_model(const wisp_volume *v)
 {
-    const char *m = wisp_volume_model(v);
+    const char *m = volume_model(v);
     return m && !strcmp(m, "grid");
 }
 
@@ -341,16 +344,15 @@ static wisp_status stage_volume(const wisp_scene *scene, const scene_volume *sv,
     } else if (vo->plan.vdb_grid) {
         s = sample_vdb_grid(v, vo, sp, &g);
     } else {
-        s = wisp_bake(v, vo->plan.n[0], vo->plan.n[1], vo->plan.n[2], opt->time,
+        s = volume_bake(v, vo->plan.n[0], vo->plan.n[1], vo->plan.n[2], opt->time,
                       sub_progress_fn, sp, &g);
         if (s == WISP_STATUS_CANCELLED)
             wisp_fail(ctx, s, "export cancelled");
     }
     if (s)
         return s;
-    const float *d = wisp_grid_data_const(g);
-    size_t gd[3];
-    wisp_grid_dims(g, gd);
+    const float *d = g->data;
+    const size_t *gd = g->dims;
     size_t count = gd[0] * gd[1] * gd[2];
     float mx = 0.0f;
     for (size_t i = 0; i < count; i++)
@@ -376,12 +378,12 @@ static wisp_status stage_volume(const wisp_scene *scene, const scene_volume *sv,
      * (not render_povray's per-frame max-normalised picture). */
     vo->scale = mx > 0.0f ? (double)mx : 1.0;
     wisp_df3_options o;
-    wisp_df3_options_default(&o);
+    df3_options_default(&o);
     o.bits = opt->bits;
     o.scale = vo->scale;
     o.pad = vo->plan.vdb_grid ? 0 : vo->plan.pad; /* a .vdb grid's padding is in g */
-    s = wisp_grid_write_df3(g, vo->part_path, &o);
-    wisp_grid_destroy(g);
+    s = df3_write(g, vo->part_path, &o);
+    grid_destroy(g);
     if (s)
         return s;
     vo->staged = 1;
@@ -412,10 +414,10 @@ static wisp_status stage_sky(const wisp_scene *scene, sky_out *so)
 {
     wisp_context *ctx = scene->ctx;
     wisp_image *img = NULL;
-    wisp_status s = wisp_image_create(ctx, POV_SKY_W, POV_SKY_H, &img);
+    wisp_status s = image_alloc(ctx, POV_SKY_W, POV_SKY_H, &img);
     if (s)
         return s;
-    float *px = wisp_image_pixels(img);
+    float *px = img->pixels;
     for (int r = 0; r < POV_SKY_H; r++) {
         double lat = POV_PI * (0.5 - (r + 0.5) / POV_SKY_H);
         for (int c = 0; c < POV_SKY_W; c++) {
@@ -431,8 +433,8 @@ static wisp_status stage_sky(const wisp_scene *scene, sky_out *so)
             p[2] = L.z;
         }
     }
-    s = wisp_image_write_png(img, so->part_path, 16, true);
-    wisp_image_destroy(img);
+    s = image_write_png(img, so->part_path, 16, true);
+    image_destroy(img);
     if (!s)
         so->staged = 1;
     return s;
@@ -454,7 +456,7 @@ static void write_header(pov_out *o, fmtbuf *f, const wisp_scene *sc, const char
     if (dot)
         *dot = 0;
     put(o, "// %s: a POV-Ray 3.7 scene exported by wisp %s on %s\n", pov_name,
-        wisp_version_string(), stamp);
+        WISP_VERSION_STRING, stamp);
     if (sc->source_path)
         put(o, "// from %s", sc->source_path);
     else
@@ -524,7 +526,7 @@ static double scene_radius(const wisp_scene *sc)
     double r = v3_len(sc->camera.position);
     for (size_t i = 0; i < sc->volume_count; i++) {
         double lo[3], hi[3];
-        wisp_volume_get_bounds(sc->volumes[i].volume, lo, hi);
+        volume_get_bounds(sc->volumes[i].volume, lo, hi);
         for (int a = 0; a < 3; a++) {
             if (fabs(lo[a]) * 1.7320508 > r)
                 r = fabs(lo[a]) * 1.7320508;
@@ -736,7 +738,7 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
     }
 
     put(o, "// Volume \"%s\": wisp model %s, wisp bounds %s to %s.\n", sv->name,
-        wisp_volume_model(sv->volume), wvec(f, v3_from_d(pl->bmin)), wvec(f, v3_from_d(pl->bmax)));
+        volume_model(sv->volume), wvec(f, v3_from_d(pl->bmin)), wvec(f, v3_from_d(pl->bmax)));
     if (pl->resample_grid)
         put(o, "// %s holds the grid's own %zux%zux%zu samples (%d-bit), read by interpolate %d\n"
                "// with sample i at i/N of the box, exactly as wisp's grid model reads them.\n",
@@ -927,7 +929,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
             break;
         }
         pov_volume_plan *pl = &vo->plan;
-        wisp_volume_get_bounds(sv->volume, pl->bmin, pl->bmax);
+        volume_get_bounds(sv->volume, pl->bmin, pl->bmax);
         int grid_data = is_grid_model(sv->volume) && sv->volume->grid_dims[0] > 0;
         pl->vdb_grid = grid_data && sv->volume->grid_sampling == GRID_SAMPLE_VDB_BOX;
         pl->resample_grid = grid_data && !pl->vdb_grid;
@@ -936,7 +938,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                 pl->n[a] = sv->volume->grid_dims[a];
             pl->pad = 1;
             double mode = 1.0;
-            if (wisp_volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
+            if (volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
                 vo->interpolate = mode < 0.5 ? 0 : 1;
             else
                 vo->interpolate = 1;
@@ -945,7 +947,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                 pl->n[a] = sv->volume->grid_dims[a];
             pl->pad = 0;
             double mode = 1.0;
-            if (wisp_volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
+            if (volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
                 vo->interpolate = mode < 0.5 ? 0 : 1;
             else
                 vo->interpolate = 1;
@@ -959,7 +961,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
         size_t bytes = 0;
         if (!s && grid_check_size(ctx, pl->n[0], pl->n[1], pl->n[2], "export", &bytes) != WISP_STATUS_OK) {
             char why[WISP_ERROR_MAX];
-            snprintf(why, sizeof why, "%s", wisp_context_last_error(ctx));
+            snprintf(why, sizeof why, "%s", context_error(ctx));
             s = wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                           "%s: volume %s: res %d gives a %zux%zux%zu grid: %s", path, sv->name,
                           opt->res, pl->n[0], pl->n[1], pl->n[2], why);

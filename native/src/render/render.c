@@ -112,7 +112,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
     march_ctx mc;
     st = march_ctx_init(&mc, scene, integrator, (float)time);
     if (st != WISP_STATUS_OK) {
-        wisp_image_destroy(im);
+        image_destroy(im);
         return st;
     }
     int nthreads = wisp_thread_count(ctx);
@@ -126,7 +126,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
                 march_scratch_release(&scr[t]);
         free(scr);
         march_ctx_release(&mc);
-        wisp_image_destroy(im);
+        image_destroy(im);
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "render: out of memory");
     }
 
@@ -145,7 +145,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
             march_scratch_release(&scr[t]);
         free(scr);
         march_ctx_release(&mc);
-        wisp_image_destroy(im);
+        image_destroy(im);
         return st;
     }
 
@@ -161,7 +161,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
                 march_scratch_release(&scr[t]);
             free(scr);
             march_ctx_release(&mc);
-            wisp_image_destroy(im);
+            image_destroy(im);
             return st;
         }
         mc.shadow_lookup = shadow_table_lookup;
@@ -204,7 +204,7 @@ wisp_status render_run(const wisp_scene *scene, int width, int height, int spp,
     shadow_tables_release(&tables);
     march_ctx_release(&mc);
     if (atomic_load(&cancel)) {
-        wisp_image_destroy(im);
+        image_destroy(im);
         return wisp_fail(ctx, WISP_STATUS_CANCELLED, "render: cancelled");
     }
     if (stats) {

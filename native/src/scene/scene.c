@@ -7,6 +7,9 @@
 
 #include "scene.h"
 
+#include "texture2d.h"
+#include "volume.h"
+
 /* The camera looks +Y from the -Y side, 0.2 rad-ish (about 11 degrees) from
  * above: the front view of a cloud as the thesis's figures show them. */
 vec3 scene_default_view_direction(void) { return v3_norm(v3(0.0f, 1.0f, -0.2f)); }
@@ -78,7 +81,7 @@ void scene_init_defaults(wisp_scene *s)
 
     s->background.type = BACKGROUND_COLOR;
     s->background.color = v3(0.62f, 0.7f, 0.8f); /* soft blue-grey */
-    wisp_gardner_desc_default(&s->background.sky);
+    texture2d_gardner_default(&s->background.sky);
     s->background.sky_scale = 1.0f;
 
     s->ambient = v3(0.1f, 0.1f, 0.1f);
@@ -103,12 +106,12 @@ void scene_init_defaults(wisp_scene *s)
     s->march.pov37.aa_threshold = 0.1f;
 }
 
-void wisp_scene_destroy(wisp_scene *scene)
+void scene_destroy(wisp_scene *scene)
 {
     if (!scene)
         return;
     for (size_t i = 0; i < scene->volume_count; i++)
-        wisp_volume_destroy(scene->volumes[i].volume);
+        volume_destroy(scene->volumes[i].volume);
     free(scene->volumes);
     free(scene->lights);
     free(scene->solids);

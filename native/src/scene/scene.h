@@ -153,6 +153,8 @@ struct wisp_scene {
 
 /* Defaults of every field (docs/scene-format.md): a scene with no volumes. */
 void scene_init_defaults(wisp_scene *s);
+/* Frees a scene and the volumes it owns; NULL is a no-op (wisp_scene_destroy). */
+void scene_destroy(wisp_scene *scene);
 void scene_optics_default(scene_optics *o);
 void scene_material_default(scene_material *m);
 

@@ -20,10 +20,15 @@
 #include <sys/stat.h>
 
 #include "context.h"
+#include "density.h"
+#include "grid.h"
 #include "json_read.h"
+#include "model_lookup.h"
 #include "scene.h"
 #include "scene_json.h"
+#include "vdb_module.h"
 #include "view.h"
+#include "volume.h"
 
 #define IMAGE_MAX 16384
 #define SPP_MAX 4096
@@ -80,7 +85,7 @@ static aabb volumes_union(const wisp_scene *s)
     aabb u = {v3(-1, -1, -1), v3(1, 1, 1)};
     for (size_t i = 0; i < s->volume_count; i++) {
         double mn[3], mx[3];
-        wisp_volume_get_bounds(s->volumes[i].volume, mn, mx);
+        volume_get_bounds(s->volumes[i].volume, mn, mx);
         aabb b = {v3_from_d(mn), v3_from_d(mx)};
         if (i == 0)
             u = b;
@@ -476,7 +481,7 @@ static wisp_status read_solids(const json_reader *r, const cJSON *jss, wisp_scen
 /* The context's last message, copied out before a new one overwrites it. */
 static void take_error(const json_reader *r, char *buf, size_t n)
 {
-    snprintf(buf, n, "%s", wisp_context_last_error(r->ctx));
+    snprintf(buf, n, "%s", context_error(r->ctx));
 }
 
 static wisp_status lib_fail(const json_reader *r, wisp_status st, const char *path)
@@ -485,7 +490,7 @@ static wisp_status lib_fail(const json_reader *r, wisp_status st, const char *pa
     take_error(r, msg, sizeof msg);
     if (st == WISP_STATUS_IO)
         st = WISP_STATUS_INVALID_ARGUMENT; /* a file the scene names: the scene is wrong */
-    return jr_fail(r, st, path, "%s", *msg ? msg : wisp_status_string(st));
+    return jr_fail(r, st, path, "%s", *msg ? msg : status_text(st));
 }
 
 static wisp_status read_params(const json_reader *r, const cJSON *jp, const char *path, wisp_volume *v,
@@ -494,13 +499,13 @@ static wisp_status read_params(const json_reader *r, const cJSON *jp, const char
     if (!cJSON_IsObject(jp))
         return jr_type_error(r, path, "an object of parameters {\"name\": value}", jp);
     size_t count = 0;
-    wisp_model_param_count(model, &count);
+    model_lookup_param_count(model, &count);
     const char *names[DENSITY_MAX_PARAMS];
     wisp_param_info info[DENSITY_MAX_PARAMS];
     if (count > DENSITY_MAX_PARAMS)
         count = DENSITY_MAX_PARAMS;
     for (size_t i = 0; i < count; i++) {
-        wisp_model_param_info(model, i, &info[i]);
+        model_lookup_param_info(model, i, &info[i]);
         names[i] = info[i].name;
     }
     for (const cJSON *c = jp->child; c; c = c->next) {
@@ -518,14 +523,14 @@ static wisp_status read_params(const json_reader *r, const cJSON *jp, const char
             char sug[160], list[768];
             jr_suggest(c->string, names, count, sug, sizeof sug);
             /* A parameter of another model: say whose it is. */
-            for (size_t mi = 0; !*sug && mi < wisp_model_count(); mi++) {
-                const char *other = wisp_model_name(mi);
+            for (size_t mi = 0; !*sug && mi < density_model_count(); mi++) {
+                const char *other = model_lookup_name(mi);
                 size_t oc = 0;
-                if (!strcmp(other, model) || wisp_model_param_count(other, &oc) != WISP_STATUS_OK)
+                if (!strcmp(other, model) || model_lookup_param_count(other, &oc) != WISP_STATUS_OK)
                     continue;
                 for (size_t i = 0; i < oc; i++) {
                     wisp_param_info oi;
-                    if (wisp_model_param_info(other, i, &oi) == WISP_STATUS_OK && !strcmp(oi.name, c->string)) {
+                    if (model_lookup_param_info(other, i, &oi) == WISP_STATUS_OK && !strcmp(oi.name, c->string)) {
                         snprintf(sug, sizeof sug, " it belongs to the %s model;", other);
                         break;
                     }
@@ -563,7 +568,7 @@ static wisp_status read_params(const json_reader *r, const cJSON *jp, const char
             if ((st = jr_check_range(r, p, val, (jr_range){pi->min_value, pi->max_value, 0, 0, *tail ? tail : NULL})))
                 return st;
         }
-        if ((st = wisp_volume_set_param(v, pi->name, val)))
+        if ((st = volume_set_param(v, pi->name, val)))
             return lib_fail(r, st, p);
     }
     return WISP_STATUS_OK;
@@ -700,20 +705,21 @@ static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const c
     } else if (S_ISDIR(sb.st_mode)) {
         st = jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "\"%.300s\" is a folder, not a grid file", full);
     } else if (df3) {
-        if ((st = wisp_volume_load_df3(v, full)))
+        if ((st = volume_load_df3(v, full)))
             st = lib_fail(r, st, path);
     } else {
         wisp_grid *g = NULL;
         wisp_vdb_read_options o = {grid_name, level_set_to_fog};
-        st = wisp_grid_read_vdb_grid(r->ctx, full, &o, &g);
+        st = vdb_grid_read(r->ctx, full, &o, &g);
         if (!st) {
-            st = wisp_volume_set_grid_from(v, g);
-            wisp_grid_bounds(g, gmin, gmax);
+            st = volume_set_grid_from(v, g);
+            memcpy(gmin, g->min, sizeof g->min);
+            memcpy(gmax, g->max, sizeof g->max);
             *have_grid_bounds = 1;
         }
         if (st)
             st = lib_fail(r, st, path);
-        wisp_grid_destroy(g);
+        grid_destroy(g);
     }
     free(full);
     return st;
@@ -844,7 +850,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     const cJSON *jm0 = cJSON_IsObject(jv) ? jr_get(jv, "model") : NULL;
     const char *m0 = cJSON_IsString(jm0) ? jm0->valuestring : "cloud";
     size_t pc = 0;
-    if (cJSON_IsObject(jv) && wisp_model_param_count(m0, &pc) == WISP_STATUS_OK)
+    if (cJSON_IsObject(jv) && model_lookup_param_count(m0, &pc) == WISP_STATUS_OK)
         for (const cJSON *c = jv->child; c; c = c->next) {
             size_t k = 0;
             while (k < COUNT(keys) && strcmp(keys[k], c->string))
@@ -858,7 +864,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             for (size_t i = 0; i < pc; i++) {
                 wisp_param_info pi;
                 size_t dp = 99;
-                if (wisp_model_param_info(m0, i, &pi) == WISP_STATUS_OK)
+                if (model_lookup_param_info(m0, i, &pi) == WISP_STATUS_OK)
                     dp = jr_edit_distance(c->string, pi.name);
                 if (dp <= strlen(c->string) / 3 + 1 && dp < near_key) {
                     jr_path_key(p, path, c->string);
@@ -884,11 +890,11 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             return jr_type_error(r, p, "a model name (a string)", jm);
         model = jm->valuestring;
     }
-    size_t nm = wisp_model_count();
+    size_t nm = density_model_count();
     const char *models[16];
     int found = 0;
     for (size_t i = 0; i < nm && i < 16; i++) {
-        models[i] = wisp_model_name(i);
+        models[i] = model_lookup_name(i);
         found |= !strcmp(models[i], model);
     }
     if (!found) {
@@ -898,7 +904,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p, "unknown model \"%.60s\";%s the models are %s", model,
                      sug, list);
     }
-    if ((st = wisp_volume_create(s->ctx, model, &sv->volume)))
+    if ((st = volume_create(s->ctx, model, &sv->volume)))
         return lib_fail(r, st, path);
     s->volume_count = index + 1; /* from here the scene owns the volume */
     int is_cloud = !strcmp(model, "cloud"), is_grid = !strcmp(model, "grid");
@@ -927,7 +933,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             wisp_primitive prim;
             if ((st = read_primitive(r, c, q, &prim, &extent)))
                 return st;
-            if ((st = wisp_volume_add_primitive(sv->volume, &prim)))
+            if ((st = volume_add_primitive(sv->volume, &prim)))
                 return lib_fail(r, st, q);
             have_extent = 1;
         }
@@ -983,13 +989,13 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
      * box [-1,1]^3. */
     double mn[3], mx[3];
     wisp_bounds_shape bshape = WISP_BOUNDS_BOX;
-    wisp_volume_get_bounds(sv->volume, mn, mx);
+    volume_get_bounds(sv->volume, mn, mx);
     if (have_grid_bounds) {
         memcpy(mn, gmin, sizeof mn);
         memcpy(mx, gmax, sizeof mx);
     } else if (have_extent) {
         double disp = -1;
-        if (wisp_volume_get_param(sv->volume, "displacement", &disp) != WISP_STATUS_OK)
+        if (volume_get_param(sv->volume, "displacement", &disp) != WISP_STATUS_OK)
             disp = -1;
         for (int a = 0; a < 3; a++) {
             double lo = v3_get(extent.min, a), hi = v3_get(extent.max, a);
@@ -1022,7 +1028,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         bshape = sh ? WISP_BOUNDS_SPHERE : WISP_BOUNDS_BOX;
     }
     jr_path_key(p, path, "bounds");
-    if ((st = wisp_volume_set_bounds(sv->volume, mn, mx, bshape)))
+    if ((st = volume_set_bounds(sv->volume, mn, mx, bshape)))
         return lib_fail(r, st, p);
 
     scene_optics_default(&sv->optics);
@@ -1039,7 +1045,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         return st;
     sv->shadow = (volume_shadow)sh;
 
-    if ((st = wisp_volume_commit(sv->volume)))
+    if ((st = volume_commit(sv->volume)))
         return lib_fail(r, st, path);
     return WISP_STATUS_OK;
 }
@@ -1417,7 +1423,7 @@ wisp_status scene_json_parse(wisp_context *ctx, const char *json, size_t len, co
         st = read_march(r, jr_get(root, "march"), s);
     cJSON_Delete(root);
     if (st) {
-        wisp_scene_destroy(s);
+        scene_destroy(s);
         return st;
     }
     wisp_clear_error(ctx);

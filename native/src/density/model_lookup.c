@@ -1,0 +1,35 @@
+/* model_lookup.c: the density models' parameter tables read by model name
+ * or index (model_lookup.h). */
+#include "model_lookup.h"
+
+#include "density.h"
+
+const char *model_lookup_name(size_t i)
+{
+    const density_model *m = density_model_at(i);
+    return m ? m->name : NULL;
+}
+
+const char *model_lookup_help(size_t i)
+{
+    const density_model *m = density_model_at(i);
+    return m ? m->help : NULL;
+}
+
+wisp_status model_lookup_param_count(const char *model, size_t *count)
+{
+    const density_model *m = density_model_find(model);
+    if (!m || !count)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    *count = m->param_count;
+    return WISP_STATUS_OK;
+}
+
+wisp_status model_lookup_param_info(const char *model, size_t index, wisp_param_info *out)
+{
+    const density_model *m = density_model_find(model);
+    if (!m || !out || index >= m->param_count)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    *out = m->params[index];
+    return WISP_STATUS_OK;
+}
