@@ -118,6 +118,7 @@ static const wisp_volume *make_cloud(wisp_context *ctx, wisp_volume **owned)
     const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
     wisp_primitive p;
     memset(&p, 0, sizeof p);
+    p.size = sizeof p;
     p.type = WISP_PRIM_SPHERE;
     p.radius = 0.7;
     if (wisp_volume_set_bounds(v, lo, hi, WISP_BOUNDS_BOX) != WISP_STATUS_OK ||

@@ -218,7 +218,7 @@ int cmd_render(int argc, char **argv)
         return CLI_INTERRUPTED;
     }
     wisp_image *img = NULL;
-    wisp_render_stats stats;
+    wisp_render_stats stats = {.size = sizeof stats};
     s = wisp_render_with_stats(scene, &opt, cli_progress, quiet ? NULL : (void *)"render", &img,
                                &stats);
     if (s == WISP_STATUS_OK && cli_interrupted())

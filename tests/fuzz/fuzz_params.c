@@ -192,6 +192,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         } else if (op == 4) {
             wisp_primitive p;
             memset(&p, 0, sizeof p);
+            p.size = sizeof p;
             p.type = (wisp_primitive_type)(rd_byte(&r) % 5);
             for (int a = 0; a < 3; a++) {
                 p.center[a] = rd_value(&r, NULL);

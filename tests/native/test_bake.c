@@ -211,6 +211,7 @@ static void test_rows_and_reports(void)
     CHECK_OK(ctx, wisp_volume_create(ctx, "cloud", &v));
     wisp_primitive p;
     memset(&p, 0, sizeof p);
+    p.size = sizeof p;
     p.type = WISP_PRIM_SPHERE;
     p.center[0] = 0.3;
     p.radius = 0.45;

@@ -128,7 +128,7 @@ static void test_param_tables(void)
     double bad_hi[3] = {1, -1, 1};
     CHECK(wisp_volume_set_bounds(v, lo, bad_hi, WISP_BOUNDS_BOX) == WISP_STATUS_INVALID_ARGUMENT);
     CHECK(strstr(wisp_context_last_error(ctx), "min.y"));
-    wisp_primitive pr = {0};
+    wisp_primitive pr = {.size = sizeof(wisp_primitive)};
     pr.type = WISP_PRIM_SPHERE;
     pr.radius = -1;
     CHECK(wisp_volume_add_primitive(v, &pr) == WISP_STATUS_INVALID_ARGUMENT);
@@ -293,7 +293,7 @@ static wisp_volume *sphere_cloud(uint32_t seed, double displacement)
     wisp_volume *v = make("cloud");
     double lo[3] = {-2, -2, -2}, hi[3] = {2, 2, 2};
     CHECK_OK(ctx, wisp_volume_set_bounds(v, lo, hi, WISP_BOUNDS_BOX));
-    wisp_primitive p = {0};
+    wisp_primitive p = {.size = sizeof(wisp_primitive)};
     p.type = WISP_PRIM_SPHERE;
     p.radius = 0.5;
     CHECK_OK(ctx, wisp_volume_add_primitive(v, &p));
@@ -617,6 +617,8 @@ static void test_cloud_reaches(void)
         set(c, "base", 0.0);
         set(c, "coverage", coverage);
         wisp_primitive p[5] = {{0}};
+        for (int i = 0; i < 5; i++)
+            p[i].size = sizeof p[i];
         p[0].type = WISP_PRIM_SPHERE;
         p[0].center[0] = -1.5; p[0].radius = 0.6;
         p[1].type = WISP_PRIM_ELLIPSOID;

@@ -123,6 +123,7 @@ static void test_volume_params(wisp_context *ctx)
     /* Primitives belong to the cloud model only. */
     wisp_primitive p;
     memset(&p, 0, sizeof p);
+    p.size = sizeof p;
     p.type = WISP_PRIM_SPHERE;
     p.radius = 1;
     CHECK_FAILS(ctx, wisp_volume_add_primitive(v, &p), WISP_STATUS_INVALID_ARGUMENT);
@@ -143,6 +144,7 @@ static void test_primitives(wisp_context *ctx)
         return;
     wisp_primitive p;
     memset(&p, 0, sizeof p);
+    p.size = sizeof p;
     p.type = WISP_PRIM_SPHERE;
     p.radius = 0; /* degenerate */
     CHECK_FAILS(ctx, wisp_volume_add_primitive(v, &p), WISP_STATUS_INVALID_ARGUMENT);
@@ -152,6 +154,7 @@ static void test_primitives(wisp_context *ctx)
     p.center[1] = INFINITY;
     CHECK_FAILS(ctx, wisp_volume_add_primitive(v, &p), WISP_STATUS_INVALID_ARGUMENT);
     memset(&p, 0, sizeof p);
+    p.size = sizeof p;
     p.type = WISP_PRIM_BOX; /* zero thickness: min == max on z */
     p.min[0] = p.min[1] = -0.5;
     p.max[0] = p.max[1] = 0.5;

@@ -254,7 +254,7 @@ static void test_renders(wisp_context *ctx)
         wisp_render_options opt;
         wisp_render_options_default(&opt);
         opt.integrator = in;
-        wisp_render_stats st_on, st_off;
+        wisp_render_stats st_on = {.size = sizeof st_on}, st_off = {.size = sizeof st_off};
         wisp_image *a = NULL, *b = NULL;
         aut->march.skip = 1;
         CHECK_OK(ctx, wisp_render_with_stats(aut, &opt, NULL, NULL, &a, &st_on));

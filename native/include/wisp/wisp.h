@@ -9,7 +9,8 @@
  * Conventions used throughout:
  * - Every fallible call returns a wisp_status; WISP_STATUS_OK is 0.  The
  *   detailed message ("scene.json: volumes[0].params.octaves: 40 is above the
- *   maximum 16") is kept on the context, see wisp_context_last_error().
+ *   maximum 16") is kept per context and per calling thread, see
+ *   wisp_context_last_error().
  * - Objects are opaque handles made by wisp_X_create() or a loader and freed by
  *   wisp_X_destroy(); destroying NULL is a no-op.  An object keeps a pointer to
  *   the context it was made from: destroy every object before its context.
@@ -19,13 +20,22 @@
  * - World space is right-handed, Z up, metres (as Blender).  Colours are linear
  *   RGB floats.
  * - Sizes are size_t; every dimension product is overflow-checked.
+ * - Every options, stats and record struct a caller fills or passes opens
+ *   with `size_t size`, which the caller sets to sizeof the struct it was
+ *   compiled with (the _default() functions do it).  A library newer than
+ *   the caller's header reads only that many bytes and gives later fields
+ *   their defaults; a size of 0, below the first version's or above this
+ *   library's struct is refused with WISP_STATUS_INVALID_ARGUMENT and a
+ *   message naming the struct.  New fields are only ever appended.
  * - Long calls take a wisp_progress_fn; returning false cancels the work and
  *   the call returns WISP_STATUS_CANCELLED, leaving no partial output.
  *
  * Thread safety: a context may be used by one thread at a time for calls that
- * create objects or report errors.  Committed objects (noise, volume, scene,
- * grid, image) may be read from many threads at once.  Distinct contexts are
- * fully independent.  There is no global mutable state.
+ * create objects or change them.  Committed objects (noise, volume, scene,
+ * grid, image) may be read from many threads at once, and calls on them that
+ * fail at the same time in different threads each keep their own message.
+ * Distinct contexts are fully independent.  The only global state is that
+ * per-thread message store.
  */
 #ifndef WISP_WISP_H
 #define WISP_WISP_H
@@ -92,8 +102,11 @@ WISP_API void wisp_context_destroy(wisp_context *ctx);
 WISP_API wisp_status wisp_context_set_threads(wisp_context *ctx, int threads);
 WISP_API int wisp_context_threads(const wisp_context *ctx);
 WISP_API void wisp_context_set_log(wisp_context *ctx, wisp_log_fn fn, void *user);
-/* The message of the last failed call on this context ("" if none).  Owned by
- * the context; valid until the next call on it. */
+/* The message of the last failed call on this context made by the calling
+ * thread ("" if none): two threads failing at once each read their own.  A
+ * thread keeps the messages of the 4 contexts it most recently failed on.
+ * Owned by the library; valid until the calling thread's next call on the
+ * context. */
 WISP_API const char *wisp_context_last_error(const wisp_context *ctx);
 
 /* ------------------------------------------------------------------------ */
@@ -260,6 +273,7 @@ typedef enum wisp_primitive_type {
 } wisp_primitive_type;
 
 typedef struct wisp_primitive {
+    size_t size; /* sizeof(wisp_primitive) */
     wisp_primitive_type type;
     double center[3];
     double radius;
@@ -524,13 +538,14 @@ typedef enum wisp_integrator {
  * each pixel's ray through its centre, as POV-Ray; more are stratified and
  * box-filtered).  docs/rendering.md describes both integrators. */
 typedef struct wisp_render_options {
+    size_t size; /* sizeof(wisp_render_options), set by wisp_render_options_default */
     int width, height, spp;
     wisp_integrator integrator;
     double time; /* wisp time in seconds passed to every density (default 0) */
 } wisp_render_options;
 
-/* Fills opt with "keep the scene's settings": sizes 0, integrator
- * WISP_INTEGRATOR_SCENE, time 0. */
+/* Fills opt with "keep the scene's settings": size, image sizes 0,
+ * integrator WISP_INTEGRATOR_SCENE, time 0. */
 WISP_API void wisp_render_options_default(wisp_render_options *opt);
 /* Renders with the context's threads; the image is the same for any thread
  * count.  *out is a linear RGB float image to destroy with wisp_image_destroy.
@@ -629,13 +644,15 @@ WISP_API void wisp_scene_image_view(const wisp_scene *scene, double *exposure, w
  * Counts are totals over all threads and samples (identical for any thread
  * count); seconds is wall-clock time of the render call. */
 typedef struct wisp_render_stats {
+    size_t size;              /* the caller sets sizeof(wisp_render_stats) */
     uint64_t camera_rays;     /* primary rays: width * height * spp */
     uint64_t shadow_rays;     /* rays towards lights (from volume samples and solids) */
     uint64_t density_samples; /* density evaluations, view and shadow rays together */
     double seconds;
 } wisp_render_stats;
 
-/* wisp_render, also filling *stats (may be NULL).  Same contract otherwise. */
+/* wisp_render, also filling *stats (may be NULL; else stats->size set by
+ * the caller, the rest is written).  Same contract otherwise. */
 WISP_API wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,
                                             wisp_progress_fn progress, void *user, wisp_image **out,
                                             wisp_render_stats *stats);
@@ -645,6 +662,7 @@ WISP_API wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_
 /* ------------------------------------------------------------------------ */
 
 typedef struct wisp_pov_options {
+    size_t size;  /* sizeof(wisp_pov_options), set by wisp_pov_options_default */
     int res;      /* voxels along the longest side of each volume's bounds (default 64) */
     int bits;     /* df3 bits: 8, 16 or 32 (default 16) */
     double time;  /* wisp time (default 0) */
@@ -652,7 +670,7 @@ typedef struct wisp_pov_options {
     int width, height; /* 0 = the scene's image size */
 } wisp_pov_options;
 
-/* Fills opt with the defaults: res 64, bits 16, time 0, frame -1, width and
+/* Fills opt with the defaults: size, res 64, bits 16, time 0, frame -1, width and
  * height 0 (the scene's). */
 WISP_API void wisp_pov_options_default(wisp_pov_options *opt);
 /* Writes path (.pov) and one df3 per volume beside it, named

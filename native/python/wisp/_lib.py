@@ -105,7 +105,7 @@ class PhaseInfo_t(Structure):
 
 
 class Primitive_t(Structure):
-    _fields_ = [("type", c_int), ("center", c_double * 3), ("radius", c_double),
+    _fields_ = [("size", c_size_t), ("type", c_int), ("center", c_double * 3), ("radius", c_double),
                 ("radii", c_double * 3), ("min", c_double * 3), ("max", c_double * 3),
                 ("rounding", c_double), ("strength", c_double)]
 
@@ -127,17 +127,19 @@ class VdbGridInfo_t(Structure):
 
 
 class RenderOptions_t(Structure):
-    _fields_ = [("width", c_int), ("height", c_int), ("spp", c_int), ("integrator", c_int),
+    _fields_ = [("size", c_size_t), ("width", c_int), ("height", c_int), ("spp", c_int),
+                ("integrator", c_int),
                 ("time", c_double)]
 
 
 class RenderStats_t(Structure):
-    _fields_ = [("camera_rays", c_uint64), ("shadow_rays", c_uint64),
+    _fields_ = [("size", c_size_t), ("camera_rays", c_uint64), ("shadow_rays", c_uint64),
                 ("density_samples", c_uint64), ("seconds", c_double)]
 
 
 class PovOptions_t(Structure):
-    _fields_ = [("res", c_int), ("bits", c_int), ("time", c_double), ("frame", c_int),
+    _fields_ = [("size", c_size_t), ("res", c_int), ("bits", c_int), ("time", c_double),
+                ("frame", c_int),
                 ("width", c_int), ("height", c_int)]
 
 

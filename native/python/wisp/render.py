@@ -111,10 +111,11 @@ def render_image(scene, width=0, height=0, spp=0, integrator=None, time=None, pr
     p = _lib.IMAGE_P()
     if stats and _lib.has("wisp_render_with_stats"):
         st = _lib.RenderStats_t()
+        st.size = ctypes.sizeof(st)
         _progress.run(progress, lambda cb: lib.wisp_render_with_stats(
             scene, ctypes.byref(o), cb, None, ctypes.byref(p), ctypes.byref(st)))
         img = Image(context=scene.context, _ptr=p)
-        return img, {k: getattr(st, k) for k, _ in _lib.RenderStats_t._fields_}
+        return img, {k: getattr(st, k) for k, _ in _lib.RenderStats_t._fields_ if k != "size"}
     _progress.run(progress, lambda cb: lib.wisp_render(scene, ctypes.byref(o), cb, None,
                                                        ctypes.byref(p)))
     img = Image(context=scene.context, _ptr=p)

@@ -17,6 +17,7 @@ def _primitive(p):
     """A wisp_primitive from a dict such as {"type": "sphere", "center":
     [0, 0, 0], "radius": 1} (keys as the struct's fields)."""
     s = _lib.Primitive_t()
+    s.size = ctypes.sizeof(s)
     kind = p.get("type", "sphere")
     if kind not in PRIMITIVES:
         raise ValueError("primitive type %r is not one of %s" % (kind, ", ".join(PRIMITIVES)))

@@ -16,7 +16,10 @@ wisp_status wisp_context_create(wisp_context **out)
     if (!out)
         return WISP_STATUS_INVALID_ARGUMENT;
     *out = calloc(1, sizeof **out);
-    return *out ? WISP_STATUS_OK : WISP_STATUS_OUT_OF_MEMORY;
+    if (!*out)
+        return WISP_STATUS_OUT_OF_MEMORY;
+    context_init(*out);
+    return WISP_STATUS_OK;
 }
 
 void wisp_context_destroy(wisp_context *ctx) { free(ctx); }

@@ -6,12 +6,14 @@
 #include "context.h"
 #include "grid.h"
 #include "pov_export.h"
+#include "struct_size.h"
 
 void wisp_pov_options_default(wisp_pov_options *opt)
 {
     if (!opt)
         return;
     memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->res = GRID_DEFAULT_RES;
     opt->bits = 16;
     opt->time = 0.0;
@@ -30,10 +32,11 @@ wisp_status wisp_export_pov(const wisp_scene *scene, const char *path,
     if (!path || !*path)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "export-pov: output path is empty");
     wisp_pov_options o;
-    if (opt)
-        o = *opt;
-    else
-        wisp_pov_options_default(&o);
+    wisp_pov_options_default(&o);
+    wisp_status s;
+    if (opt && (s = struct_size_read(ctx, "wisp_pov_options", &o, sizeof o, opt, sizeof o)) !=
+                   WISP_STATUS_OK)
+        return s;
     if (o.res < 1 || o.res > 4096)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "%s: res %d is outside 1..4096 voxels", path, o.res);

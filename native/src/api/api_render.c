@@ -7,6 +7,7 @@
 #include "context.h"
 #include "render.h"
 #include "scene.h"
+#include "struct_size.h"
 
 /* Largest supersampling the API accepts: more is never useful and the
  * per-pixel loop counts in int. */
@@ -17,6 +18,7 @@ void wisp_render_options_default(wisp_render_options *opt)
     if (!opt)
         return;
     memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->integrator = WISP_INTEGRATOR_SCENE;
 }
 
@@ -24,18 +26,24 @@ wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_op
                                    wisp_progress_fn progress, void *user, wisp_image **out,
                                    wisp_render_stats *stats)
 {
-    if (stats)
-        memset(stats, 0, sizeof *stats);
     if (!scene || !out)
         return wisp_fail(scene ? scene->ctx : NULL, WISP_STATUS_INVALID_ARGUMENT,
                          "wisp_render: scene and out must not be NULL");
     *out = NULL;
     wisp_context *ctx = scene->ctx;
+    wisp_render_stats st;
+    memset(&st, 0, sizeof st);
+    st.size = sizeof st;
+    wisp_status s;
+    if (stats && (s = struct_size_write(ctx, "wisp_render_stats", stats, &st, sizeof st,
+                                        sizeof st)) != WISP_STATUS_OK)
+        return s;
     wisp_render_options def;
-    if (!opt) {
-        wisp_render_options_default(&def);
-        opt = &def;
-    }
+    wisp_render_options_default(&def);
+    if (opt && (s = struct_size_read(ctx, "wisp_render_options", &def, sizeof def, opt,
+                                     sizeof def)) != WISP_STATUS_OK)
+        return s;
+    opt = &def;
     if (opt->width < 0 || opt->height < 0)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "render: width and height must be positive (0 keeps the scene's), got %d x %d",
@@ -61,7 +69,10 @@ wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_op
                                                                      : scene->march.integrator;
     if (integ != WISP_INTEGRATOR_POV37 && integ != WISP_INTEGRATOR_PATH)
         integ = WISP_INTEGRATOR_EXACT;
-    return render_run(scene, w, h, spp, integ, opt->time, progress, user, out, stats);
+    s = render_run(scene, w, h, spp, integ, opt->time, progress, user, out, stats ? &st : NULL);
+    if (stats)
+        struct_size_write(ctx, "wisp_render_stats", stats, &st, sizeof st, sizeof st);
+    return s;
 }
 
 wisp_status wisp_render(const wisp_scene *scene, const wisp_render_options *opt,

@@ -1,24 +1,55 @@
-/* context.c: the root context's error message, the status texts, thread
- * count and limits. */
+/* context.c: the root context's identity and per-thread error messages, the
+ * status texts, thread count and limits. */
 #include "context.h"
 
 #include <omp.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+/* Each thread keeps the last message of the few contexts it failed on
+ * most recently: a slot per (thread, context), so two threads failing on
+ * one context at once never share a buffer.  A thread that reports errors
+ * on more contexts than ERROR_SLOTS reuses the oldest slot. */
+#define ERROR_SLOTS 4
+
+typedef struct error_slot {
+    uint64_t id; /* the context's identity; 0 = free */
+    char text[WISP_ERROR_MAX];
+} error_slot;
+
+static _Thread_local error_slot error_slots[ERROR_SLOTS];
+static _Thread_local unsigned error_next;
+static _Atomic uint64_t context_ids;
+
+void context_init(wisp_context *ctx) { ctx->id = ++context_ids; }
+
+static error_slot *slot_of(const wisp_context *ctx)
+{
+    for (int i = 0; i < ERROR_SLOTS; i++)
+        if (error_slots[i].id == ctx->id)
+            return &error_slots[i];
+    return NULL;
+}
+
 wisp_status wisp_fail(wisp_context *ctx, wisp_status status, const char *fmt, ...)
 {
     if (ctx) {
+        error_slot *e = slot_of(ctx);
+        if (!e) {
+            e = &error_slots[error_next++ % ERROR_SLOTS];
+            e->id = ctx->id;
+        }
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(ctx->error, sizeof ctx->error, fmt, ap);
+        vsnprintf(e->text, sizeof e->text, fmt, ap);
         va_end(ap);
         if (ctx->log)
-            ctx->log(ctx->log_user, 2, ctx->error);
+            ctx->log(ctx->log_user, 2, e->text);
     }
     return status;
 }
@@ -38,12 +69,17 @@ const char *status_text(wisp_status status)
     return "unknown status";
 }
 
-const char *context_error(const wisp_context *ctx) { return ctx ? ctx->error : ""; }
+const char *context_error(const wisp_context *ctx)
+{
+    const error_slot *e = ctx ? slot_of(ctx) : NULL;
+    return e ? e->text : "";
+}
 
 void wisp_clear_error(wisp_context *ctx)
 {
-    if (ctx)
-        ctx->error[0] = '\0';
+    error_slot *e = ctx ? slot_of(ctx) : NULL;
+    if (e)
+        e->text[0] = '\0';
 }
 
 int wisp_thread_count(const wisp_context *ctx)

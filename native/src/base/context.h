@@ -2,16 +2,24 @@
 #ifndef WISP_CONTEXT_H
 #define WISP_CONTEXT_H
 
+#include <stdint.h>
+
 #include "wisp/wisp.h"
 
 #define WISP_ERROR_MAX 1024
 
+/* The last error is kept per calling thread (context.c), so threads that
+ * fail on one context at once each read their own message; the context
+ * holds only an identity that outlives the reuse of its address. */
 struct wisp_context {
     int threads;             /* 0 = all cores */
     wisp_log_fn log;
     void *log_user;
-    char error[WISP_ERROR_MAX];
+    uint64_t id;             /* unique in the process, set by context_init */
 };
+
+/* Gives a freshly zeroed context its identity. */
+void context_init(wisp_context *ctx);
 
 /* Records a printf-style message on ctx (if not NULL) and returns status, so
  * that callers can write: return wisp_fail(ctx, WISP_STATUS_IO, "%s: ...", path); */

@@ -14,6 +14,7 @@
 #include "density_util.h"
 #include "df3.h"
 #include "grid.h"
+#include "struct_size.h"
 #include "vdb_module.h"
 #include "volume.h"
 
@@ -205,9 +206,13 @@ wisp_status volume_add_primitive(wisp_volume *v, const wisp_primitive *prim)
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "model '%s' takes no shape primitives (only 'cloud' has a macro shape)",
                          v->model->name);
+    wisp_primitive in = {0};
+    s = struct_size_read(v->ctx, "wisp_primitive", &in, sizeof in, prim, sizeof in);
+    if (s != WISP_STATUS_OK)
+        return s;
     shape_prim sp;
     char err[256];
-    if (!shape_prim_from_public(prim, &sp, err, sizeof err))
+    if (!shape_prim_from_public(&in, &sp, err, sizeof err))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "shape[%zu]: %s", v->prim_count,
                          err);
     if (v->prim_count == v->prim_cap) {

@@ -933,6 +933,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             wisp_primitive prim;
             if ((st = read_primitive(r, c, q, &prim, &extent)))
                 return st;
+            prim.size = sizeof prim;
             if ((st = volume_add_primitive(sv->volume, &prim)))
                 return lib_fail(r, st, q);
             have_extent = 1;

@@ -1,0 +1,98 @@
+/* test_struct_size.c: the leading size field of the public options and
+ * stats structs (wisp.h, "Conventions").  A struct filled by its
+ * _default() function (or with size = sizeof) is read; size 0, a size
+ * below the first version's and one above this library's are each refused
+ * with INVALID_ARGUMENT and a message naming the struct, and nothing is
+ * rendered, written or added.  (This is the first version with the field,
+ * so no smaller older size exists yet to test.) */
+#define _POSIX_C_SOURCE 200809L
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "check.h"
+#include <wisp/wisp.h>
+
+static const char *scene_text =
+    "{\"camera\": {\"position\": [0, -4, 0], \"look_at\": [0, 0, 0]},"
+    " \"image\": {\"width\": 4, \"height\": 4},"
+    " \"volumes\": [{\"model\": \"uniform\"}]}";
+
+static int mentions(wisp_context *ctx, const char *what)
+{
+    return strstr(wisp_context_last_error(ctx), what) != NULL;
+}
+
+int main(void)
+{
+    wisp_context *ctx = NULL;
+    wisp_scene *scene = NULL;
+    CHECK(wisp_context_create(&ctx) == WISP_STATUS_OK);
+    CHECK_OK(ctx, wisp_scene_parse(ctx, scene_text, NULL, "size.json", &scene));
+    if (!scene)
+        return check_summary();
+
+    /* render options */
+    wisp_render_options o;
+    wisp_render_options_default(&o);
+    CHECK(o.size == sizeof o);
+    wisp_image *im = NULL;
+    CHECK_OK(ctx, wisp_render(scene, &o, NULL, NULL, &im));
+    CHECK(im != NULL && wisp_image_width(im) == 4);
+    wisp_image_destroy(im);
+    size_t bad[3] = {0, sizeof(size_t), sizeof o + 8};
+    for (int i = 0; i < 3; i++) {
+        o.size = bad[i];
+        im = NULL;
+        CHECK(wisp_render(scene, &o, NULL, NULL, &im) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(im == NULL);
+        CHECK(mentions(ctx, "wisp_render_options: size"));
+    }
+    CHECK(mentions(ctx, "set it to sizeof(wisp_render_options)"));
+
+    /* render stats: refused before rendering; a good size gets the counts */
+    wisp_render_stats st;
+    memset(&st, 0xab, sizeof st);
+    st.size = 0;
+    im = NULL;
+    CHECK(wisp_render_with_stats(scene, NULL, NULL, NULL, &im, &st) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(im == NULL && mentions(ctx, "wisp_render_stats: size 0"));
+    st.size = sizeof st;
+    CHECK_OK(ctx, wisp_render_with_stats(scene, NULL, NULL, NULL, &im, &st));
+    CHECK(st.size == sizeof st);
+    CHECK(st.camera_rays == 16); /* 4 x 4 pixels, 1 sample */
+    wisp_image_destroy(im);
+
+    /* pov options: a refused export leaves no file */
+    char dir[] = "/tmp/wisp_struct_size_XXXXXX";
+    CHECK(mkdtemp(dir) != NULL);
+    char pov[256];
+    snprintf(pov, sizeof pov, "%s/s.pov", dir);
+    wisp_pov_options po;
+    wisp_pov_options_default(&po);
+    CHECK(po.size == sizeof po);
+    po.size = 0;
+    CHECK(wisp_export_pov(scene, pov, &po, NULL, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(mentions(ctx, "wisp_pov_options: size 0"));
+    CHECK(access(pov, F_OK) != 0);
+
+    /* primitive */
+    wisp_volume *v = NULL;
+    CHECK_OK(ctx, wisp_volume_create(ctx, "cloud", &v));
+    wisp_primitive p;
+    memset(&p, 0, sizeof p);
+    p.type = WISP_PRIM_SPHERE;
+    p.radius = 0.5;
+    CHECK(wisp_volume_add_primitive(v, &p) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(mentions(ctx, "wisp_primitive: size 0"));
+    CHECK(wisp_volume_primitive_count(v) == 0);
+    p.size = sizeof p;
+    CHECK_OK(ctx, wisp_volume_add_primitive(v, &p));
+    CHECK(wisp_volume_primitive_count(v) == 1);
+    wisp_volume_destroy(v);
+
+    rmdir(dir);
+    wisp_scene_destroy(scene);
+    wisp_context_destroy(ctx);
+    return check_summary();
+}
