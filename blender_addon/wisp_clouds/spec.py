@@ -5,6 +5,7 @@ the POV-Ray export, and is what `wisp bake` reads from a scene file, so the
 add-on's grid and the CLI's are the same function of the same numbers.
 No density math here: only reading properties and placing them."""
 
+from . import binding
 from . import props as _props
 
 
@@ -103,16 +104,15 @@ def volume_dict(ob, p=None, world=False):
 
 
 def _safe_name(name):
-    """Volume names end up in df3 file names: keep them plain."""
-    out = "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
-    return out[:60] or "volume"
+    """Volume names end up in df3 file names: the library's one rule
+    (wisp_safe_name), at most 60 bytes, "volume" when nothing is left."""
+    return binding.require().safe_name(name, 60) or "volume"
 
 
 def dims_for(bounds_min, bounds_max, res):
-    """Voxels per axis for res along the longest side: near-cubic voxels."""
-    ext = [max(bounds_max[i] - bounds_min[i], 1e-9) for i in range(3)]
-    h = max(ext) / max(int(res), 1)
-    return tuple(max(1, int(round(e / h))) for e in ext)
+    """Voxels per axis for res along the longest side, as the library
+    sizes every bake (wisp_grid_dims_for_res)."""
+    return binding.require().grid_dims(bounds_min, bounds_max, max(int(res), 1))
 
 
 def make_volume(wisp, ctx, d, name="blender"):

@@ -24,3 +24,8 @@ add_test(NAME abi.boundary
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_boundary.py
           ${PROJECT_SOURCE_DIR}/native/include/wisp/wisp.h ${wisp_lower_objects})
 set_tests_properties(abi.boundary PROPERTIES LABELS unit)
+# The version: CMake's project() is the source; every other statement agrees.
+add_test(NAME abi.version
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_version.py
+          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+set_tests_properties(abi.version PROPERTIES LABELS unit)

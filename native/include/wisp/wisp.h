@@ -370,6 +370,21 @@ WISP_API float *wisp_grid_data(wisp_grid *grid);
 WISP_API const float *wisp_grid_data_const(const wisp_grid *grid);
 /* Bytes that nx*ny*nz floats need, or 0 on overflow. */
 WISP_API size_t wisp_grid_byte_size(size_t nx, size_t ny, size_t nz);
+/* The grid size wisp bakes bounds min..max at for a resolution: res voxels
+ * along the longest side, the others in proportion, floor(res * side /
+ * longest + 0.5) (halves round up), at least 1; the POV-Ray export, the
+ * pov37 density cache and the Blender add-on all size their grids so.
+ * INVALID_ARGUMENT (no context, no message) for NULL pointers, res outside
+ * 1..65535 or bounds not finite. */
+WISP_API wisp_status wisp_grid_dims_for_res(const double min[3], const double max[3], int res,
+                                            size_t dims[3]);
+/* A name as it may appear in a file name and a POV-Ray string: ASCII
+ * letters, digits, '-' and '_' kept, every other byte '_' (so a UTF-8
+ * letter becomes one '_' per byte).  Writes at most len - 1 bytes and a
+ * NUL into buf (len >= 1) and returns the length written; NULL or "" give
+ * "" and 0, and the caller picks a fallback (the export writes
+ * "volume<index>"). */
+WISP_API size_t wisp_safe_name(const char *name, char *buf, size_t len);
 
 /* Samples the volume's density at the centre of every voxel of an
  * nx x ny x nz grid over its bounds, at time t, with the context's threads.

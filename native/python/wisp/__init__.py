@@ -19,7 +19,8 @@ from .params import ParamInfo, Model, models, model_names, params
 from .phases import Phase, phases, phase_eval, phase_mean_cosine
 from .noise import Noise, checker, gardner
 from .volume import Volume
-from .grid import Grid, bake, bake_grid, byte_size, has_openvdb, vdb_grids, voxel_centres
+from .grid import (Grid, bake, bake_grid, byte_size, grid_dims, has_openvdb, safe_name,
+                   vdb_grids, voxel_centres)
 from .scene import Scene
 from .render import Image, render, render_image, view_apply
 from .export import export_pov

@@ -200,6 +200,8 @@ _SIGNATURES = {
     "wisp_grid_data": (POINTER(c_float), [GRID_P]),
     "wisp_grid_data_const": (POINTER(c_float), [GRID_P]),
     "wisp_grid_byte_size": (c_size_t, [c_size_t, c_size_t, c_size_t]),
+    "wisp_grid_dims_for_res": (c_int, [D3, D3, c_int, c_size_t * 3]),
+    "wisp_safe_name": (c_size_t, [c_char_p, c_char_p, c_size_t]),
     "wisp_bake": (ST, [VOLUME_P, c_size_t, c_size_t, c_size_t, c_double, PROGRESS_FN, c_void_p,
                        POINTER(GRID_P)]),
     "wisp_bake_into": (ST, [VOLUME_P, c_size_t, c_size_t, c_size_t, c_double, PROGRESS_FN,

@@ -145,6 +145,28 @@ def byte_size(nx, ny, nz):
     return _lib.lib().wisp_grid_byte_size(int(nx), int(ny), int(nz))
 
 
+def grid_dims(bounds_min, bounds_max, res):
+    """(nx, ny, nz) the library bakes bounds_min..bounds_max at for res
+    voxels along the longest side (wisp_grid_dims_for_res: the others in
+    proportion, halves rounded up, at least 1).  ValueError for res outside
+    1..65535 or bounds that are not finite."""
+    n = (ctypes.c_size_t * 3)()
+    s = _lib.lib().wisp_grid_dims_for_res(_lib.D3(*[float(v) for v in bounds_min]),
+                                         _lib.D3(*[float(v) for v in bounds_max]), int(res), n)
+    if s != 0:
+        raise ValueError("grid_dims: res %r must be 1..65535 and the bounds finite" % (res,))
+    return int(n[0]), int(n[1]), int(n[2])
+
+
+def safe_name(name, limit=60):
+    """name as it may appear in a file name (wisp_safe_name: ASCII letters,
+    digits, '-' and '_' kept, every other UTF-8 byte '_'), at most limit
+    bytes; "" when nothing is left."""
+    buf = ctypes.create_string_buffer(int(limit) + 1)
+    n = _lib.lib().wisp_safe_name(str(name).encode("utf-8"), buf, len(buf))
+    return buf.raw[:n].decode("ascii")
+
+
 def has_openvdb():
     return bool(_lib.lib().wisp_has_openvdb())
 

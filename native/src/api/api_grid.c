@@ -8,6 +8,7 @@
 #include "context.h"
 #include "df3.h"
 #include "grid.h"
+#include "safe_name.h"
 #include "vdb_module.h"
 #include "volume.h"
 
@@ -109,4 +110,25 @@ wisp_status wisp_vdb_list_grids(wisp_context *ctx, const char *path, wisp_vdb_gr
                                 size_t cap, size_t *count)
 {
     return vdb_grid_list(ctx, path, out, cap, count);
+}
+
+/* ---- sizes and names ------------------------------------------------------ */
+
+wisp_status wisp_grid_dims_for_res(const double min[3], const double max[3], int res,
+                                   size_t dims[3])
+{
+    if (!min || !max || !dims || res < 1 || res > 65535)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    for (int a = 0; a < 3; a++)
+        if (!isfinite(min[a]) || !isfinite(max[a]))
+            return WISP_STATUS_INVALID_ARGUMENT;
+    grid_dims_for_res(min, max, res, dims);
+    return WISP_STATUS_OK;
+}
+
+size_t wisp_safe_name(const char *name, char *buf, size_t len)
+{
+    if (!buf || len == 0)
+        return 0;
+    return safe_name_clean(name, buf, len);
 }

@@ -52,6 +52,7 @@
 #include "df3.h"
 #include "grid.h"
 #include "image.h"
+#include "safe_name.h"
 #include "shape.h"
 #include "sky.h"
 #include "volume.h"
@@ -186,19 +187,11 @@ static char *str_cat3(const char *a, const char *b, const char *c)
     return d;
 }
 
-/* A volume name as it may appear in a file name and a POV-Ray string:
- * letters, digits, '-' and '_' kept, anything else '_'. */
+/* A volume name as it may appear in a file name and a POV-Ray string
+ * (safe_name.h), "volume<index>" when nothing is left of it. */
 static void safe_name(const char *name, size_t index, char *buf, size_t len)
 {
-    size_t j = 0;
-    for (size_t i = 0; name && name[i] && j + 1 < len; i++) {
-        char c = name[i];
-        int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                 c == '-' || c == '_';
-        buf[j++] = ok ? c : '_';
-    }
-    buf[j] = 0;
-    if (!j)
+    if (!safe_name_clean(name, buf, len))
         snprintf(buf, len, "volume%zu", index);
 }
 
