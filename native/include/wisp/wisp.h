@@ -534,12 +534,6 @@ WISP_API void wisp_scene_image_size(const wisp_scene *scene, int *width, int *he
  * scene is being rendered.  NULL scene: no-op. */
 WISP_API void wisp_scene_set_seed(wisp_scene *scene, uint32_t seed);
 
-/* ------------------------------------------------------------------------ */
-/* Rendering (layers 5-6) and images                                         */
-/* ------------------------------------------------------------------------ */
-
-typedef struct wisp_image wisp_image;
-
 typedef enum wisp_integrator {
     WISP_INTEGRATOR_SCENE = -1, /* as the scene file says */
     WISP_INTEGRATOR_EXACT = 0,  /* energy-conserving per-step integration */
@@ -547,6 +541,79 @@ typedef enum wisp_integrator {
     WISP_INTEGRATOR_PATH = 2    /* volumetric path tracing: every bounce, unbiased; the
                                  * reference the others are checked against */
 } wisp_integrator;
+
+/* Building a scene without a file.  wisp_scene_create makes an empty scene
+ * with every setting at the scene file's default (docs/scene-format.md):
+ * 640 x 360, 1 sample, the default sun, the default background, no
+ * volumes and the placeholder camera (from the front, slightly above,
+ * 6 m from the origin, fov 40; a builder scene is not framed for you).
+ * Each setter replaces its part (add_volume appends); values are checked
+ * as the reader checks the same keys, a failed call changes nothing and
+ * its message names the call and the field.  wisp_scene_commit ends the
+ * building: only then may the scene be rendered or exported, and after it
+ * every setter fails.  A scene from a file is committed when it loads. */
+typedef struct wisp_camera_desc {
+    size_t size;        /* sizeof(wisp_camera_desc), set by wisp_camera_desc_default */
+    int orthographic;   /* 0 perspective, 1 orthographic */
+    double position[3], look_at[3], up[3]; /* up need not be orthogonal; not zero */
+    double fov;         /* perspective: horizontal angle, degrees, (0, 180) */
+    double width;       /* orthographic: image width, metres, > 0 */
+} wisp_camera_desc;
+
+typedef struct wisp_light_desc {
+    size_t size;        /* sizeof(wisp_light_desc), set by wisp_light_desc_default */
+    int point;          /* 0 directional (a sun), 1 point */
+    double direction[3]; /* directional: the way the light travels, not zero (normalised) */
+    double position[3]; /* point */
+    double color[3];    /* >= 0 */
+    double fade_distance, fade_power; /* point: POV-Ray fade; distance 0: none; power in (0, 100] */
+    double angle;       /* directional: angular diameter, degrees, [0, 180) */
+} wisp_light_desc;
+
+typedef struct wisp_optics_desc {
+    size_t size;        /* sizeof(wisp_optics_desc), set by wisp_optics_desc_default */
+    double absorption[3], scattering[3], emission[3]; /* per unit density, >= 0 */
+    double extinction;  /* x in sigma_t = d (A + x S), >= 0 (default 1) */
+    size_t phase;       /* index into the phase table (wisp_phase_get_info) */
+    double phase_params[4]; /* its parameters, in table order (the first
+                             * param_count are read; defaults from the table) */
+    int self_shadow;    /* 1 (default): light is attenuated inside the volume */
+    int shadow;         /* on solids: 0 by density (default), 1 by bounds, 2 none */
+} wisp_optics_desc;
+
+/* The defaults: the placeholder camera above; the default sun; a volume's
+ * default optics (absorption 0.05, scattering 1, no emission, extinction
+ * 1, isotropic, self-shadowed, shadowing by density). */
+WISP_API void wisp_camera_desc_default(wisp_camera_desc *cam);
+WISP_API void wisp_light_desc_default(wisp_light_desc *light);
+WISP_API void wisp_optics_desc_default(wisp_optics_desc *optics);
+
+WISP_API wisp_status wisp_scene_create(wisp_context *ctx, wisp_scene **out);
+WISP_API wisp_status wisp_scene_set_camera(wisp_scene *scene, const wisp_camera_desc *cam);
+/* Replaces all lights with count lights (0: darkness but for ambient). */
+WISP_API wisp_status wisp_scene_set_lights(wisp_scene *scene, const wisp_light_desc *lights,
+                                           size_t count);
+/* Appends a volume: the scene takes ownership of volume (committed by now,
+ * or committed here) on success only.  name: 1..63 letters, digits, '_',
+ * '-', '.' (not first), unique in the scene; NULL gives "volume<i>".
+ * optics NULL means the defaults. */
+WISP_API wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name,
+                                           wisp_volume *volume, const wisp_optics_desc *optics);
+/* A plain background colour and the ambient light (both >= 0). */
+WISP_API wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
+                                               const double ambient[3]);
+/* Image size (1..65536 each) and samples per pixel (1..65536). */
+WISP_API wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp);
+/* The integrator (EXACT, POV37 or PATH). */
+WISP_API wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integrator);
+WISP_API wisp_status wisp_scene_commit(wisp_scene *scene);
+
+/* ------------------------------------------------------------------------ */
+/* Rendering (layers 5-6) and images                                         */
+/* ------------------------------------------------------------------------ */
+
+typedef struct wisp_image wisp_image;
+
 
 /* Overrides of the scene's settings; 0 / WISP_INTEGRATOR_SCENE keep them.
  * width, height: pixels (>= 0); spp: samples per pixel (0..65536; 1 puts

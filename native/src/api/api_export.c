@@ -29,6 +29,9 @@ wisp_status wisp_export_pov(const wisp_scene *scene, const char *path,
         return WISP_STATUS_INVALID_ARGUMENT;
     wisp_context *ctx = scene->ctx;
     wisp_clear_error(ctx);
+    if (scene->building)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "export-pov: the scene is still being built (call wisp_scene_commit)");
     if (!path || !*path)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "export-pov: output path is empty");
     wisp_pov_options o;

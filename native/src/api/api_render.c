@@ -31,6 +31,9 @@ wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_op
                          "wisp_render: scene and out must not be NULL");
     *out = NULL;
     wisp_context *ctx = scene->ctx;
+    if (scene->building)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "wisp_render: the scene is still being built (call wisp_scene_commit)");
     wisp_render_stats st;
     memset(&st, 0, sizeof st);
     st.size = sizeof st;

@@ -10,6 +10,7 @@
 
 #include "context.h"
 #include "scene.h"
+#include "scene_build.h"
 #include "scene_json.h"
 
 /* A scene file is text a person wrote; anything this large is a mistake
@@ -152,3 +153,66 @@ void wisp_scene_image_view(const wisp_scene *scene, double *exposure, wisp_view 
     if (view)
         *view = scene ? scene->view : WISP_VIEW_STANDARD;
 }
+
+/* ---- building (scene_build.c) --------------------------------------------- */
+
+void wisp_camera_desc_default(wisp_camera_desc *cam)
+{
+    if (cam)
+        scene_build_camera_default(cam);
+}
+
+void wisp_light_desc_default(wisp_light_desc *light)
+{
+    if (light)
+        scene_build_light_default(light);
+}
+
+void wisp_optics_desc_default(wisp_optics_desc *optics)
+{
+    if (optics)
+        scene_build_optics_default(optics);
+}
+
+wisp_status wisp_scene_create(wisp_context *ctx, wisp_scene **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !out)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "wisp_scene_create: NULL argument");
+    return scene_build_create(ctx, out);
+}
+
+wisp_status wisp_scene_set_camera(wisp_scene *scene, const wisp_camera_desc *cam)
+{
+    return scene_build_camera(scene, cam);
+}
+
+wisp_status wisp_scene_set_lights(wisp_scene *scene, const wisp_light_desc *lights, size_t count)
+{
+    return scene_build_lights(scene, lights, count);
+}
+
+wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name, wisp_volume *volume,
+                                  const wisp_optics_desc *optics)
+{
+    return scene_build_add_volume(scene, name, volume, optics);
+}
+
+wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
+                                      const double ambient[3])
+{
+    return scene_build_background(scene, color, ambient);
+}
+
+wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp)
+{
+    return scene_build_image(scene, width, height, spp);
+}
+
+wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integrator)
+{
+    return scene_build_integrator(scene, integrator);
+}
+
+wisp_status wisp_scene_commit(wisp_scene *scene) { return scene_build_commit(scene); }

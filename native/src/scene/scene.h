@@ -147,6 +147,7 @@ struct wisp_scene {
     scene_volume *volumes;
     size_t volume_count;
     march_settings march;
+    int building;      /* made by scene_build_create and not yet committed */
     char *source_path; /* the file it came from, or NULL */
     char *base_dir;    /* folder for relative files, or NULL */
 };

@@ -1,0 +1,396 @@
+/* scene_build.c: a scene made piece by piece rather than read from a file
+ * (scene_build.h).  Each setter checks what the scene reader checks for the
+ * same keys (docs/scene-format.md gives the ranges) and changes nothing on
+ * failure; commit ends the building. */
+#include "scene_build.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "context.h"
+#include "struct_size.h"
+#include "volume.h"
+
+/* As the reader's limit: every camera ray marches each volume. */
+#define BUILD_VOLUMES_MAX 1024
+#define BUILD_LIGHTS_MAX 4096
+#define BUILD_NUM_MAX 1e30
+
+static wisp_status check_building(const wisp_scene *s, const char *call)
+{
+    if (!s)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    if (!s->building)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: the scene is committed (or was loaded) and cannot change", call);
+    return WISP_STATUS_OK;
+}
+
+static int finite3(const double v[3])
+{
+    for (int a = 0; a < 3; a++)
+        if (!isfinite(v[a]) || fabs(v[a]) > BUILD_NUM_MAX)
+            return 0;
+    return 1;
+}
+
+static int colour_ok(const double v[3]) { return finite3(v) && v[0] >= 0 && v[1] >= 0 && v[2] >= 0; }
+
+static vec3 to_v3(const double v[3]) { return v3((float)v[0], (float)v[1], (float)v[2]); }
+
+void scene_build_camera_default(wisp_camera_desc *c)
+{
+    wisp_scene s;
+    memset(&s, 0, sizeof s);
+    scene_init_defaults(&s);
+    memset(c, 0, sizeof *c);
+    c->size = sizeof *c;
+    c->orthographic = s.camera.type == CAMERA_ORTHOGRAPHIC;
+    const vec3 *v[3] = {&s.camera.position, &s.camera.look_at, &s.camera.up};
+    double *d[3] = {c->position, c->look_at, c->up};
+    for (int k = 0; k < 3; k++) {
+        d[k][0] = v[k]->x;
+        d[k][1] = v[k]->y;
+        d[k][2] = v[k]->z;
+    }
+    c->fov = s.camera.fov;
+    c->width = s.camera.width;
+}
+
+void scene_build_light_default(wisp_light_desc *d)
+{
+    scene_light l;
+    scene_light_default(&l);
+    memset(d, 0, sizeof *d);
+    d->size = sizeof *d;
+    d->point = l.type == LIGHT_POINT;
+    d->direction[0] = l.direction.x;
+    d->direction[1] = l.direction.y;
+    d->direction[2] = l.direction.z;
+    d->position[0] = l.position.x;
+    d->position[1] = l.position.y;
+    d->position[2] = l.position.z;
+    d->color[0] = l.color.x;
+    d->color[1] = l.color.y;
+    d->color[2] = l.color.z;
+    d->fade_distance = l.fade_distance;
+    d->fade_power = l.fade_power;
+    d->angle = l.angle;
+}
+
+void scene_build_optics_default(wisp_optics_desc *d)
+{
+    scene_optics o;
+    scene_optics_default(&o);
+    memset(d, 0, sizeof *d);
+    d->size = sizeof *d;
+    const vec3 *v[3] = {&o.absorption, &o.scattering, &o.emission};
+    double *t[3] = {d->absorption, d->scattering, d->emission};
+    for (int k = 0; k < 3; k++) {
+        t[k][0] = v[k]->x;
+        t[k][1] = v[k]->y;
+        t[k][2] = v[k]->z;
+    }
+    d->extinction = o.extinction;
+    d->phase = phase_kind_index(o.phase.kind);
+    for (int i = 0; i < o.phase.kind->nparams; i++)
+        d->phase_params[i] = o.phase.p[i];
+    d->self_shadow = 1;
+    d->shadow = 0;
+}
+
+wisp_status scene_build_create(wisp_context *ctx, wisp_scene **out)
+{
+    wisp_scene *s = calloc(1, sizeof *s);
+    if (!s)
+        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "wisp_scene_create: out of memory");
+    s->ctx = ctx;
+    scene_init_defaults(s);
+    /* A scene file without "lights" gets the default sun; so does this. */
+    s->lights = malloc(sizeof *s->lights);
+    if (!s->lights) {
+        free(s);
+        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "wisp_scene_create: out of memory");
+    }
+    scene_light_default(&s->lights[0]);
+    s->light_count = 1;
+    s->building = 1;
+    *out = s;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_camera(wisp_scene *s, const wisp_camera_desc *cam)
+{
+    static const char *call = "wisp_scene_set_camera";
+    wisp_status st = check_building(s, call);
+    if (st)
+        return st;
+    if (!cam)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: cam is NULL", call);
+    wisp_camera_desc c;
+    scene_build_camera_default(&c);
+    if ((st = struct_size_read(s->ctx, "wisp_camera_desc", &c, sizeof c, cam, sizeof c)))
+        return st;
+    if (!finite3(c.position) || !finite3(c.look_at) || !finite3(c.up))
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: position, look_at and up must be finite", call);
+    scene_camera sc = s->camera;
+    sc.type = c.orthographic ? CAMERA_ORTHOGRAPHIC : CAMERA_PERSPECTIVE;
+    sc.position = to_v3(c.position);
+    sc.look_at = to_v3(c.look_at);
+    sc.up = to_v3(c.up);
+    if (!(v3_len(sc.up) > 0))
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: up is the zero vector", call);
+    if (!(v3_len(v3_sub(sc.look_at, sc.position)) > 0))
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: position and look_at are the same point", call);
+    if (c.orthographic) {
+        if (!(c.width > 0 && c.width <= BUILD_NUM_MAX))
+            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: width %g must be above 0 (metres)", call, c.width);
+        sc.width = (float)c.width;
+    } else {
+        if (!(c.fov > 0 && c.fov < 180))
+            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: fov %g is outside (0, 180) degrees", call, c.fov);
+        sc.fov = (float)c.fov;
+    }
+    s->camera = sc;
+    return WISP_STATUS_OK;
+}
+
+static wisp_status build_light(wisp_context *ctx, size_t i, const wisp_light_desc *in,
+                               scene_light *l)
+{
+    static const char *call = "wisp_scene_set_lights";
+    wisp_light_desc d;
+    scene_build_light_default(&d);
+    wisp_status st = struct_size_read(ctx, "wisp_light_desc", &d, sizeof d, in, sizeof d);
+    if (st)
+        return st;
+    scene_light_default(l);
+    if (!colour_ok(d.color))
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: lights[%zu].color must be finite and >= 0", call, i);
+    l->color = to_v3(d.color);
+    if (d.point) {
+        if (!finite3(d.position))
+            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: lights[%zu].position must be finite", call, i);
+        if (!(d.fade_distance >= 0 && d.fade_distance <= BUILD_NUM_MAX))
+            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: lights[%zu].fade_distance %g must be >= 0 (metres; 0: no fade)",
+                             call, i, d.fade_distance);
+        if (!(d.fade_power > 0 && d.fade_power <= 100))
+            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: lights[%zu].fade_power %g is outside (0, 100]", call, i,
+                             d.fade_power);
+        l->type = LIGHT_POINT;
+        l->position = to_v3(d.position);
+        l->fade_distance = (float)d.fade_distance;
+        l->fade_power = (float)d.fade_power;
+        return WISP_STATUS_OK;
+    }
+    double len = finite3(d.direction) ? sqrt(d.direction[0] * d.direction[0] +
+                                             d.direction[1] * d.direction[1] +
+                                             d.direction[2] * d.direction[2])
+                                      : 0.0;
+    if (!(len > 1e-12))
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: lights[%zu].direction is the zero vector or not finite", call, i);
+    if (!(d.angle >= 0 && d.angle < 180))
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: lights[%zu].angle %g is outside [0, 180) degrees", call, i, d.angle);
+    l->type = LIGHT_DIRECTIONAL;
+    /* normalised in double, then rounded, as the reader does */
+    l->direction = v3((float)(d.direction[0] / len), (float)(d.direction[1] / len),
+                      (float)(d.direction[2] / len));
+    l->angle = (float)d.angle;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_lights(wisp_scene *s, const wisp_light_desc *lights, size_t count)
+{
+    wisp_status st = check_building(s, "wisp_scene_set_lights");
+    if (st)
+        return st;
+    if (count > BUILD_LIGHTS_MAX || (count && !lights))
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "wisp_scene_set_lights: %zu lights %s", count,
+                         count > BUILD_LIGHTS_MAX ? "are more than 4096" : "from a NULL array");
+    scene_light *ls = count ? calloc(count, sizeof *ls) : NULL;
+    if (count && !ls)
+        return wisp_fail(s->ctx, WISP_STATUS_OUT_OF_MEMORY, "wisp_scene_set_lights: out of memory");
+    for (size_t i = 0; i < count; i++)
+        if ((st = build_light(s->ctx, i, &lights[i], &ls[i]))) {
+            free(ls);
+            return st;
+        }
+    free(s->lights);
+    s->lights = ls;
+    s->light_count = count;
+    return WISP_STATUS_OK;
+}
+
+static int name_char_ok(char c)
+{
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-' || c == '.';
+}
+
+static wisp_status build_optics(wisp_context *ctx, const wisp_optics_desc *in, scene_optics *o,
+                                int *self_shadow, volume_shadow *shadow)
+{
+    static const char *call = "wisp_scene_add_volume";
+    wisp_optics_desc d;
+    scene_build_optics_default(&d);
+    wisp_status st;
+    if (in && (st = struct_size_read(ctx, "wisp_optics_desc", &d, sizeof d, in, sizeof d)))
+        return st;
+    scene_optics_default(o);
+    if (!colour_ok(d.absorption) || !colour_ok(d.scattering) || !colour_ok(d.emission))
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: optics absorption, scattering and emission must be finite and >= 0",
+                         call);
+    if (!(d.extinction >= 0 && d.extinction <= BUILD_NUM_MAX))
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: optics extinction %g must be >= 0", call, d.extinction);
+    if (d.phase >= phase_kind_count)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: optics phase %zu is not a row of the phase table (0..%zu)", call,
+                         d.phase, phase_kind_count - 1);
+    if (d.shadow < 0 || d.shadow > 2)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: optics shadow %d is not density (0), bounds (1) or none (2)", call,
+                         d.shadow);
+    const phase_kind *k = phase_kinds[d.phase];
+    phase_init(&o->phase, k);
+    for (int i = 0; i < k->nparams; i++) {
+        float v = (float)d.phase_params[i];
+        if (!isfinite(d.phase_params[i]) || !phase_param_ok(&k->params[i], v))
+            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: optics phase %s.%s: %g is outside its range [%g, %g]%s", call,
+                             k->name, k->params[i].name, d.phase_params[i],
+                             (double)k->params[i].min, (double)k->params[i].max,
+                             k->params[i].min_open || k->params[i].max_open
+                                 ? " (an open bound is itself outside)" : "");
+        o->phase.p[i] = v;
+    }
+    phase_prepare(&o->phase);
+    o->absorption = to_v3(d.absorption);
+    o->scattering = to_v3(d.scattering);
+    o->emission = to_v3(d.emission);
+    o->extinction = (float)d.extinction;
+    *self_shadow = d.self_shadow != 0;
+    *shadow = (volume_shadow)d.shadow;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_add_volume(wisp_scene *s, const char *name, wisp_volume *volume,
+                                   const wisp_optics_desc *optics)
+{
+    static const char *call = "wisp_scene_add_volume";
+    wisp_status st = check_building(s, call);
+    if (st)
+        return st;
+    if (!volume)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: volume is NULL", call);
+    if (s->volume_count >= BUILD_VOLUMES_MAX)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: a scene holds at most %d volumes", call, BUILD_VOLUMES_MAX);
+    for (size_t i = 0; i < s->volume_count; i++)
+        if (s->volumes[i].volume == volume)
+            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: this volume is already in the scene as \"%s\"", call,
+                             s->volumes[i].name);
+    scene_volume sv;
+    memset(&sv, 0, sizeof sv);
+    if (name) {
+        size_t len = strlen(name);
+        if (len == 0 || len >= SCENE_NAME_MAX)
+            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: a name needs 1 to %d characters (got %zu)", call,
+                             SCENE_NAME_MAX - 1, len);
+        for (size_t i = 0; i < len; i++)
+            if (!name_char_ok(name[i]) || (i == 0 && name[i] == '.'))
+                return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                                 "%s: \"%s\": names may use letters, digits, '_', '-' and '.' (not "
+                                 "first), as they become parts of file names",
+                                 call, name);
+        memcpy(sv.name, name, len + 1);
+    } else {
+        snprintf(sv.name, sizeof sv.name, "volume%zu", s->volume_count);
+    }
+    for (size_t i = 0; i < s->volume_count; i++)
+        if (!strcmp(s->volumes[i].name, sv.name))
+            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                             "%s: the name \"%s\" is already used by volume %zu; names must be "
+                             "unique", call, sv.name, i);
+    if ((st = build_optics(s->ctx, optics, &sv.optics, &sv.self_shadow, &sv.shadow)))
+        return st;
+    if (!volume->committed && (st = volume_commit(volume)))
+        return st;
+    scene_volume *vs = realloc(s->volumes, (s->volume_count + 1) * sizeof *vs);
+    if (!vs)
+        return wisp_fail(s->ctx, WISP_STATUS_OUT_OF_MEMORY, "%s: out of memory", call);
+    sv.volume = volume;
+    vs[s->volume_count++] = sv;
+    s->volumes = vs;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_background(wisp_scene *s, const double color[3], const double ambient[3])
+{
+    static const char *call = "wisp_scene_set_background";
+    wisp_status st = check_building(s, call);
+    if (st)
+        return st;
+    if (!color || !ambient || !colour_ok(color) || !colour_ok(ambient))
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: color and ambient must be given, finite and >= 0", call);
+    s->background.type = BACKGROUND_COLOR;
+    s->background.color = to_v3(color);
+    s->ambient = to_v3(ambient);
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp)
+{
+    static const char *call = "wisp_scene_set_image";
+    wisp_status st = check_building(s, call);
+    if (st)
+        return st;
+    if (width < 1 || height < 1 || width > 65536 || height > 65536 || spp < 1 || spp > 65536)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: %d x %d pixels and %d samples: each must be 1..65536", call, width,
+                         height, spp);
+    s->width = width;
+    s->height = height;
+    s->spp = spp;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_integrator(wisp_scene *s, wisp_integrator integrator)
+{
+    static const char *call = "wisp_scene_set_integrator";
+    wisp_status st = check_building(s, call);
+    if (st)
+        return st;
+    if (integrator != WISP_INTEGRATOR_EXACT && integrator != WISP_INTEGRATOR_POV37 &&
+        integrator != WISP_INTEGRATOR_PATH)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: %d is not exact (0), pov37 (1) or path (2)", call, (int)integrator);
+    s->march.integrator = integrator;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_commit(wisp_scene *s)
+{
+    wisp_status st = check_building(s, "wisp_scene_commit");
+    if (st)
+        return st;
+    s->building = 0;
+    return WISP_STATUS_OK;
+}

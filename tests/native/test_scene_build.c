@@ -1,0 +1,178 @@
+/* test_scene_build.c: a scene made with the builder calls renders the same
+ * bits as the scene file that states the same things (the peer is the JSON
+ * reader; tolerance 0: both give the renderer the same numbers), with the
+ * exact and the path integrator; and the builder's rules: no render before
+ * commit, no change after it, a refused volume stays the caller's. */
+#include <string.h>
+
+#include "check.h"
+#include <wisp/wisp.h>
+
+static const char *json =
+    "{\"camera\": {\"position\": [0.5, -4, 1], \"look_at\": [0, 0, 0.2], \"up\": [0, 0, 1],"
+    "  \"fov\": 35},"
+    " \"image\": {\"width\": 32, \"height\": 20, \"spp\": 2},"
+    " \"background\": [0.3, 0.4, 0.6], \"ambient\": [0.05, 0.05, 0.08],"
+    " \"lights\": [{\"type\": \"directional\", \"direction\": [1, 0.5, -2], \"color\": [1, 0.9, 0.8],"
+    "              \"angle\": 2},"
+    "             {\"type\": \"point\", \"position\": [-2, -1, 2], \"color\": [3, 3, 3],"
+    "              \"fade_distance\": 2, \"fade_power\": 1.5}],"
+    " \"march\": {\"integrator\": \"%s\"},"
+    " \"volumes\": [{\"name\": \"puff\", \"model\": \"cloud\", \"params\": {\"seed\": 7, \"octaves\": 4},"
+    "   \"bounds\": {\"min\": [-1, -1, -0.6], \"max\": [1, 1, 1]},"
+    "   \"shape\": [{\"type\": \"sphere\", \"center\": [0, 0, 0.1], \"radius\": 0.7},"
+    "             {\"type\": \"blob\", \"center\": [0.4, 0, 0.3], \"radius\": 0.5, \"strength\": 1}],"
+    "   \"optics\": {\"absorption\": [0.1, 0.1, 0.1], \"scattering\": [2, 2, 2],"
+    "              \"phase\": {\"type\": \"hg\", \"g\": 0.4}},"
+    "   \"shadow\": \"bounds\"}]}";
+
+static size_t phase_index(const char *name)
+{
+    for (size_t i = 0; i < wisp_phase_count(); i++) {
+        wisp_phase_info info = {.size = sizeof info};
+        if (wisp_phase_get_info(i, &info) == WISP_STATUS_OK && !strcmp(info.name, name))
+            return i;
+    }
+    return (size_t)-1;
+}
+
+static wisp_volume *puff(wisp_context *ctx)
+{
+    wisp_volume *v = NULL;
+    CHECK_OK(ctx, wisp_volume_create(ctx, "cloud", &v));
+    CHECK_OK(ctx, wisp_volume_set_param(v, "seed", 7));
+    CHECK_OK(ctx, wisp_volume_set_param(v, "octaves", 4));
+    const double lo[3] = {-1, -1, -0.6}, hi[3] = {1, 1, 1};
+    CHECK_OK(ctx, wisp_volume_set_bounds(v, lo, hi, WISP_BOUNDS_BOX));
+    wisp_primitive p = {.size = sizeof p, .type = WISP_PRIM_SPHERE, .center = {0, 0, 0.1},
+                        .radius = 0.7};
+    CHECK_OK(ctx, wisp_volume_add_primitive(v, &p));
+    wisp_primitive b = {.size = sizeof b, .type = WISP_PRIM_BLOB, .center = {0.4, 0, 0.3},
+                        .radius = 0.5, .strength = 1};
+    CHECK_OK(ctx, wisp_volume_add_primitive(v, &b));
+    return v;
+}
+
+static wisp_scene *build(wisp_context *ctx, wisp_integrator integ)
+{
+    wisp_scene *s = NULL;
+    CHECK_OK(ctx, wisp_scene_create(ctx, &s));
+    if (!s)
+        return NULL;
+    wisp_camera_desc cam;
+    wisp_camera_desc_default(&cam);
+    double pos[3] = {0.5, -4, 1}, at[3] = {0, 0, 0.2};
+    memcpy(cam.position, pos, sizeof pos);
+    memcpy(cam.look_at, at, sizeof at);
+    cam.fov = 35;
+    CHECK_OK(ctx, wisp_scene_set_camera(s, &cam));
+    CHECK_OK(ctx, wisp_scene_set_image(s, 32, 20, 2));
+    const double bg[3] = {0.3, 0.4, 0.6}, amb[3] = {0.05, 0.05, 0.08};
+    CHECK_OK(ctx, wisp_scene_set_background(s, bg, amb));
+    wisp_light_desc l[2];
+    wisp_light_desc_default(&l[0]);
+    wisp_light_desc_default(&l[1]);
+    l[0].direction[0] = 1, l[0].direction[1] = 0.5, l[0].direction[2] = -2;
+    l[0].color[0] = 1, l[0].color[1] = 0.9, l[0].color[2] = 0.8;
+    l[0].angle = 2;
+    l[1].point = 1;
+    l[1].position[0] = -2, l[1].position[1] = -1, l[1].position[2] = 2;
+    l[1].color[0] = l[1].color[1] = l[1].color[2] = 3;
+    l[1].fade_distance = 2;
+    l[1].fade_power = 1.5;
+    CHECK_OK(ctx, wisp_scene_set_lights(s, l, 2));
+    CHECK_OK(ctx, wisp_scene_set_integrator(s, integ));
+    wisp_optics_desc o;
+    wisp_optics_desc_default(&o);
+    o.absorption[0] = o.absorption[1] = o.absorption[2] = 0.1;
+    o.scattering[0] = o.scattering[1] = o.scattering[2] = 2;
+    o.phase = phase_index("hg");
+    o.phase_params[0] = 0.4;
+    o.shadow = 1;
+    wisp_volume *v = puff(ctx);
+    CHECK_OK(ctx, wisp_scene_add_volume(s, "puff", v, &o));
+    return s;
+}
+
+static int same_image(const wisp_image *a, const wisp_image *b)
+{
+    if (!a || !b || wisp_image_width(a) != wisp_image_width(b) ||
+        wisp_image_height(a) != wisp_image_height(b))
+        return 0;
+    size_t n = (size_t)wisp_image_width(a) * (size_t)wisp_image_height(a) * 3;
+    return memcmp(wisp_image_pixels_const(a), wisp_image_pixels_const(b), n * sizeof(float)) == 0;
+}
+
+int main(void)
+{
+    wisp_context *ctx = NULL;
+    CHECK(wisp_context_create(&ctx) == WISP_STATUS_OK);
+    wisp_context_set_threads(ctx, 2);
+    const char *names[2] = {"exact", "path"};
+    const wisp_integrator integ[2] = {WISP_INTEGRATOR_EXACT, WISP_INTEGRATOR_PATH};
+    for (int k = 0; k < 2; k++) {
+        char text[4096];
+        snprintf(text, sizeof text, json, names[k]);
+        wisp_scene *from_file = NULL;
+        CHECK_OK(ctx, wisp_scene_parse(ctx, text, NULL, "build.json", &from_file));
+        wisp_scene *built = build(ctx, integ[k]);
+        if (!from_file || !built)
+            return check_summary();
+        wisp_image *none = NULL;
+        CHECK(wisp_render(built, NULL, NULL, NULL, &none) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(none == NULL && strstr(wisp_context_last_error(ctx), "wisp_scene_commit"));
+        CHECK_OK(ctx, wisp_scene_commit(built));
+        wisp_image *a = NULL, *b = NULL;
+        CHECK_OK(ctx, wisp_render(from_file, NULL, NULL, NULL, &a));
+        CHECK_OK(ctx, wisp_render(built, NULL, NULL, NULL, &b));
+        CHECK(same_image(a, b));
+        /* not a black picture that matches trivially: the cloud is lit */
+        float mx = 0;
+        for (size_t i = 0; a && i < 32 * 20 * 3; i++)
+            mx = wisp_image_pixels_const(a)[i] > mx ? wisp_image_pixels_const(a)[i] : mx;
+        CHECK(mx > 0.5f);
+        int w = 0, h = 0;
+        wisp_scene_image_size(built, &w, &h);
+        CHECK(w == 32 && h == 20);
+        CHECK(wisp_scene_volume_count(built) == 1 && !strcmp(wisp_scene_volume_name(built, 0), "puff"));
+        wisp_image_destroy(a);
+        wisp_image_destroy(b);
+        /* committed: every setter refuses */
+        CHECK(wisp_scene_set_image(built, 8, 8, 1) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(strstr(wisp_context_last_error(ctx), "committed") != NULL);
+        CHECK(wisp_scene_set_lights(from_file, NULL, 0) == WISP_STATUS_INVALID_ARGUMENT);
+        wisp_scene_destroy(from_file);
+        wisp_scene_destroy(built);
+    }
+    /* refusals change nothing and leave the volume with the caller */
+    wisp_scene *s = NULL;
+    CHECK_OK(ctx, wisp_scene_create(ctx, &s));
+    wisp_volume *v = puff(ctx);
+    CHECK(wisp_scene_add_volume(s, ".bad", v, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    wisp_optics_desc o;
+    wisp_optics_desc_default(&o);
+    o.phase = phase_index("hg");
+    o.phase_params[0] = 1.0; /* g's bound 1 is open */
+    CHECK(wisp_scene_add_volume(s, "a", v, &o) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "hg.g") != NULL);
+    CHECK(wisp_scene_volume_count(s) == 0);
+    CHECK_OK(ctx, wisp_scene_add_volume(s, NULL, v, NULL));
+    CHECK(!strcmp(wisp_scene_volume_name(s, 0), "volume0"));
+    CHECK(wisp_scene_add_volume(s, "again", v, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    wisp_camera_desc cam;
+    wisp_camera_desc_default(&cam);
+    cam.fov = 180;
+    CHECK(wisp_scene_set_camera(s, &cam) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "fov 180") != NULL);
+    wisp_light_desc l;
+    wisp_light_desc_default(&l);
+    l.direction[0] = l.direction[1] = l.direction[2] = 0;
+    CHECK(wisp_scene_set_lights(s, &l, 1) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(wisp_scene_set_image(s, 0, 10, 1) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(wisp_scene_set_integrator(s, (wisp_integrator)9) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK_OK(ctx, wisp_scene_commit(s));
+    CHECK(wisp_scene_commit(s) == WISP_STATUS_INVALID_ARGUMENT);
+    wisp_scene_destroy(s);
+    wisp_context_destroy(ctx);
+    return check_summary();
+}
