@@ -60,10 +60,10 @@ def bake_to_file(job, path, progress=None):
     w = binding.require()
     t0 = time.perf_counter()
     with w.Context() as ctx:
-        scene, vol = spec.make_volume(w, ctx, job["volume"])
+        vol = spec.make_volume(w, ctx, job["volume"])
         a = w.bake(vol, job["dims"], t=job["time"], progress=progress)
         vdb.write(path, a, job["bounds"])
-        scene.close()
+        vol.close()
     return time.perf_counter() - t0
 
 

@@ -115,10 +115,12 @@ def dims_for(bounds_min, bounds_max, res):
     return binding.require().grid_dims(bounds_min, bounds_max, max(int(res), 1))
 
 
-def make_volume(wisp, ctx, d, name="blender"):
-    """A committed volume from a volume dict, through the library's scene
-    reader (the one `wisp bake SCENE.json` uses, so the same dict gives the
-    same grid; its messages name the JSON path).  Returns (scene, volume):
-    the volume is borrowed from the scene and keeps it alive."""
-    scene = wisp.Scene({"volumes": [d]}, context=ctx, name=name)
-    return scene, scene.volume(0)
+def make_volume(wisp, ctx, d):
+    """A committed volume from a volume dict, by the library's volume calls
+    (model, parameters, bounds, primitives: the ones the scene reader makes
+    for `wisp bake SCENE.json`, so the same dict gives the same grid), with
+    no scene and no JSON.  The caller closes it."""
+    b = d["bounds"]
+    return wisp.Volume(d["model"], params=d.get("params"), bounds=(b["min"], b["max"]),
+                       bounds_shape=b.get("shape", "box"), primitives=d.get("shape", ()),
+                       context=ctx)

@@ -55,3 +55,48 @@ def test_addon_asks_the_library():
     assert spec._safe_name("My Cloud.002") == "My_Cloud_002"
     assert spec._safe_name("...") == "___"
     assert spec._safe_name("") == "volume"
+
+
+def test_builder_scene_renders_as_its_scene_file():
+    # The peer is the JSON reader: the same camera, lights, background,
+    # volume and optics through the builder give the same pixels
+    # (tolerance 0).
+    doc = {"camera": {"position": [0, -4, 0.5], "look_at": [0, 0, 0], "fov": 40},
+           "image": {"width": 16, "height": 12},
+           "background": [0.2, 0.3, 0.5], "ambient": [0.05, 0.05, 0.05],
+           "lights": [{"type": "directional", "direction": [1, 1, -1.5], "color": [1, 1, 1]}],
+           "volumes": [{"name": "c", "model": "cloud", "params": {"seed": 3},
+                        "shape": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.7}],
+                        "bounds": {"min": [-1, -1, -1], "max": [1, 1, 1]},
+                        "optics": {"absorption": [0.1, 0.1, 0.1], "scattering": [1.5, 1.5, 1.5],
+                                   "phase": {"type": "hg", "g": 0.5}}}]}
+    want = wisp.render(wisp.Scene(doc))
+    s = wisp.Scene.create()
+    s.set_camera((0, -4, 0.5), (0, 0, 0), fov=40)
+    s.set_image(16, 12)
+    s.set_background((0.2, 0.3, 0.5), (0.05, 0.05, 0.05))
+    s.set_lights([{"type": "directional", "direction": (1, 1, -1.5), "color": (1, 1, 1)}])
+    v = wisp.Volume("cloud", params={"seed": 3}, bounds=((-1, -1, -1), (1, 1, 1)),
+                    primitives=[{"type": "sphere", "center": (0, 0, 0), "radius": 0.7}])
+    s.add_volume(v, "c", {"absorption": 0.1, "scattering": 1.5, "phase": {"type": "hg", "g": 0.5}})
+    with pytest.raises(wisp.WispError):
+        wisp.render(s)  # not committed
+    got = wisp.render(s.commit())
+    assert want.shape == got.shape == (12, 16, 3)
+    assert want.max() > 0.3
+    assert (want == got).all()
+    assert s.volume_names == ["c"]
+    # the scene owns the volume now; the Python view keeps it usable
+    assert v.density(0, 0, 0) > 0
+
+
+def test_addon_volume_without_a_scene():
+    spec = _spec()
+    d = {"name": "x", "model": "cloud", "params": {"seed": 5},
+         "bounds": {"min": [-1, -1, -1], "max": [1, 1, 1], "shape": "box"},
+         "shape": [{"type": "blob", "center": [0, 0, 0], "radius": 0.8, "strength": 1.0}],
+         "optics": {}}
+    v = spec.make_volume(wisp, wisp.default_context(), d)
+    ref = wisp.Scene({"volumes": [{k: d[k] for k in ("name", "model", "params", "bounds", "shape")}]})
+    a, b = wisp.bake(v, 12), wisp.bake(ref.volume(0), 12)
+    assert a.max() > 0 and (a == b).all()

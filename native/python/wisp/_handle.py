@@ -60,6 +60,16 @@ class Handle:
             self._finalizer()
         self._ptr = type(self._ptr)() if self._ptr is not None else None
 
+    def _give_to(self, parent):
+        """The C object now belongs to parent (a scene took it): never
+        destroy it here, and keep parent alive while this view lives."""
+        if self._finalizer is not None:
+            self._finalizer.detach()
+            self._finalizer = None
+            if self._context is not None:
+                self._context._child_released()
+        self._parent = parent
+
     def __enter__(self):
         return self
 

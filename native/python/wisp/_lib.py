@@ -137,6 +137,24 @@ class RenderStats_t(Structure):
                 ("density_samples", c_uint64), ("seconds", c_double)]
 
 
+class CameraDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("orthographic", c_int), ("position", c_double * 3),
+                ("look_at", c_double * 3), ("up", c_double * 3), ("fov", c_double),
+                ("width", c_double)]
+
+
+class LightDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("point", c_int), ("direction", c_double * 3),
+                ("position", c_double * 3), ("color", c_double * 3), ("fade_distance", c_double),
+                ("fade_power", c_double), ("angle", c_double)]
+
+
+class OpticsDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("absorption", c_double * 3), ("scattering", c_double * 3),
+                ("emission", c_double * 3), ("extinction", c_double), ("phase", c_size_t),
+                ("phase_params", c_double * 4), ("self_shadow", c_int), ("shadow", c_int)]
+
+
 class PovOptions_t(Structure):
     _fields_ = [("size", c_size_t), ("res", c_int), ("bits", c_int), ("time", c_double),
                 ("frame", c_int),
@@ -200,8 +218,6 @@ _SIGNATURES = {
     "wisp_grid_data": (POINTER(c_float), [GRID_P]),
     "wisp_grid_data_const": (POINTER(c_float), [GRID_P]),
     "wisp_grid_byte_size": (c_size_t, [c_size_t, c_size_t, c_size_t]),
-    "wisp_grid_dims_for_res": (c_int, [D3, D3, c_int, c_size_t * 3]),
-    "wisp_safe_name": (c_size_t, [c_char_p, c_char_p, c_size_t]),
     "wisp_bake": (ST, [VOLUME_P, c_size_t, c_size_t, c_size_t, c_double, PROGRESS_FN, c_void_p,
                        POINTER(GRID_P)]),
     "wisp_bake_into": (ST, [VOLUME_P, c_size_t, c_size_t, c_size_t, c_double, PROGRESS_FN,
@@ -219,6 +235,19 @@ _SIGNATURES = {
     "wisp_scene_load": (ST, [CTX_P, c_char_p, POINTER(SCENE_P)]),
     "wisp_scene_parse": (ST, [CTX_P, c_char_p, c_char_p, c_char_p, POINTER(SCENE_P)]),
     "wisp_scene_destroy": (None, [SCENE_P]),
+    "wisp_camera_desc_default": (None, [POINTER(CameraDesc_t)]),
+    "wisp_light_desc_default": (None, [POINTER(LightDesc_t)]),
+    "wisp_optics_desc_default": (None, [POINTER(OpticsDesc_t)]),
+    "wisp_scene_create": (ST, [CTX_P, POINTER(SCENE_P)]),
+    "wisp_scene_set_camera": (ST, [SCENE_P, POINTER(CameraDesc_t)]),
+    "wisp_scene_set_lights": (ST, [SCENE_P, POINTER(LightDesc_t), c_size_t]),
+    "wisp_scene_add_volume": (ST, [SCENE_P, c_char_p, VOLUME_P, POINTER(OpticsDesc_t)]),
+    "wisp_scene_set_background": (ST, [SCENE_P, D3, D3]),
+    "wisp_scene_set_image": (ST, [SCENE_P, c_int, c_int, c_int]),
+    "wisp_scene_set_integrator": (ST, [SCENE_P, c_int]),
+    "wisp_scene_commit": (ST, [SCENE_P]),
+    "wisp_grid_dims_for_res": (c_int, [D3, D3, c_int, c_size_t * 3]),
+    "wisp_safe_name": (c_size_t, [c_char_p, c_char_p, c_size_t]),
     "wisp_scene_volume_count": (c_size_t, [SCENE_P]),
     "wisp_scene_volume": (VOLUME_P, [SCENE_P, c_size_t]),
     "wisp_scene_volume_name": (c_char_p, [SCENE_P, c_size_t]),
