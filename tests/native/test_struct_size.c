@@ -91,6 +91,34 @@ int main(void)
     CHECK(wisp_volume_primitive_count(v) == 1);
     wisp_volume_destroy(v);
 
+    /* noise desc and df3 options */
+    wisp_noise_desc nd;
+    wisp_noise_desc_default(&nd);
+    CHECK(nd.size == sizeof nd);
+    nd.size = 0;
+    wisp_noise *noise = NULL;
+    CHECK(wisp_noise_create(ctx, &nd, &noise) == WISP_STATUS_INVALID_ARGUMENT && noise == NULL);
+    CHECK(mentions(ctx, "wisp_noise_desc: size 0"));
+    nd.size = sizeof nd;
+    CHECK_OK(ctx, wisp_noise_create(ctx, &nd, &noise));
+    wisp_noise_destroy(noise);
+    wisp_grid *g = NULL;
+    CHECK_OK(ctx, wisp_grid_create(ctx, 2, 2, 2, &g));
+    wisp_df3_options d3;
+    wisp_df3_options_default(&d3);
+    CHECK(d3.size == sizeof d3);
+    d3.size = sizeof d3 + 1;
+    char df3[256];
+    snprintf(df3, sizeof df3, "%s/g.df3", dir);
+    CHECK(wisp_grid_write_df3(g, df3, &d3) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(mentions(ctx, "wisp_df3_options: size"));
+    CHECK(access(df3, F_OK) != 0);
+    d3.size = sizeof d3;
+    CHECK_OK(ctx, wisp_grid_write_df3(g, df3, &d3));
+    CHECK(access(df3, F_OK) == 0);
+    unlink(df3);
+    wisp_grid_destroy(g);
+
     rmdir(dir);
     wisp_scene_destroy(scene);
     wisp_context_destroy(ctx);

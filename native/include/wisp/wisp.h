@@ -128,6 +128,7 @@ typedef enum wisp_noise_fractal {
 } wisp_noise_fractal;
 
 typedef struct wisp_noise_desc {
+    size_t size;      /* sizeof(wisp_noise_desc), set by wisp_noise_desc_default */
     wisp_noise_basis basis;
     wisp_noise_fractal fractal;
     uint32_t seed;
@@ -138,7 +139,7 @@ typedef struct wisp_noise_desc {
 
 typedef struct wisp_noise wisp_noise;
 
-/* Fills desc with the defaults: improved, no fractal, seed 0, 6 octaves,
+/* Fills desc with the defaults: size, improved, no fractal, seed 0, 6 octaves,
  * lacunarity 2, gain 0.5. */
 WISP_API void wisp_noise_desc_default(wisp_noise_desc *desc);
 /* Validates desc and builds its tables (about 1.1 MB, owned by *out; free
@@ -404,6 +405,7 @@ WISP_API wisp_status wisp_bake_into(const wisp_volume *volume, size_t nx, size_t
                                     double t, wisp_progress_fn progress, void *user, float *out);
 
 typedef struct wisp_df3_options {
+    size_t size;   /* sizeof(wisp_df3_options), set by wisp_df3_options_default */
     int bits;      /* 8, 16 or 32 (default 16) */
     double scale;  /* density that the largest integer stands for; 0 = the grid's max
                       (or 1 if the grid is all zero).  Values above scale clip. */

@@ -83,7 +83,7 @@ LOG_FN = CFUNCTYPE(None, c_void_p, c_int, c_char_p)
 
 
 class NoiseDesc_t(Structure):
-    _fields_ = [("basis", c_int), ("fractal", c_int), ("seed", c_uint32), ("octaves", c_float),
+    _fields_ = [("size", c_size_t), ("basis", c_int), ("fractal", c_int), ("seed", c_uint32), ("octaves", c_float),
                 ("lacunarity", c_float), ("gain", c_float)]
 
 
@@ -111,7 +111,7 @@ class Primitive_t(Structure):
 
 
 class Df3Options_t(Structure):
-    _fields_ = [("bits", c_int), ("scale", c_double), ("pad", c_int)]
+    _fields_ = [("size", c_size_t), ("bits", c_int), ("scale", c_double), ("pad", c_int)]
 
 
 class VdbReadOptions_t(Structure):

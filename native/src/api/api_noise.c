@@ -6,6 +6,7 @@
 
 #include "context.h"
 #include "noise.h"
+#include "struct_size.h"
 
 #define NOISE_MAX_OCTAVES 16.0f
 
@@ -13,6 +14,7 @@ void wisp_noise_desc_default(wisp_noise_desc *desc)
 {
     if (!desc)
         return;
+    desc->size = sizeof *desc;
     desc->basis = WISP_NOISE_IMPROVED;
     desc->fractal = WISP_FRACTAL_NONE;
     desc->seed = 0;
@@ -63,7 +65,13 @@ wisp_status wisp_noise_create(wisp_context *ctx, const wisp_noise_desc *desc, wi
     *out = NULL;
     if (!desc)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "wisp_noise_create: desc is NULL");
-    wisp_status s = noise_desc_check(ctx, desc);
+    wisp_noise_desc d;
+    wisp_noise_desc_default(&d);
+    wisp_status s = struct_size_read(ctx, "wisp_noise_desc", &d, sizeof d, desc, sizeof d);
+    if (s != WISP_STATUS_OK)
+        return s;
+    desc = &d;
+    s = noise_desc_check(ctx, desc);
     if (s != WISP_STATUS_OK)
         return s;
     wisp_noise *n = malloc(sizeof *n);

@@ -26,6 +26,7 @@
 #include "context.h"
 #include "df3.h"
 #include "grid.h"
+#include "struct_size.h"
 
 #define DF3_MAX_DIM 65535u
 
@@ -33,6 +34,7 @@ void df3_options_default(wisp_df3_options *opt)
 {
     if (!opt)
         return;
+    opt->size = sizeof *opt;
     opt->bits = 16;
     opt->scale = 0.0;
     opt->pad = 0;
@@ -169,8 +171,9 @@ wisp_status df3_write(const wisp_grid *grid, const char *path,
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "write df3: the path is empty");
     wisp_df3_options o;
     df3_options_default(&o);
-    if (opt)
-        o = *opt;
+    wisp_status st;
+    if (opt && (st = struct_size_read(ctx, "wisp_df3_options", &o, sizeof o, opt, sizeof o)))
+        return st;
     if (o.bits != 8 && o.bits != 16 && o.bits != 32)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: df3 bits %d must be 8, 16 or 32",
                          path, o.bits);
