@@ -221,7 +221,7 @@ int cmd_import(int argc, char **argv)
     FILE *f = NULL;
     wisp_grid *g = NULL;
     wisp_scene *check = NULL;
-    wisp_vdb_read_options ro = {grid_name, level_set};
+    wisp_vdb_read_options ro = {sizeof ro, grid_name, level_set};
     wisp_status s = df3 ? wisp_grid_read_df3(ctx, in, &g) : wisp_grid_read_vdb_grid(ctx, in, &ro, &g);
     if (s) {
         rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);

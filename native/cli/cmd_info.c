@@ -262,7 +262,7 @@ int cmd_info(int argc, char **argv)
     wisp_grid *g = NULL;
     s = WISP_STATUS_OK;
     if (describe) {
-        wisp_vdb_read_options ro = {want, level_set};
+        wisp_vdb_read_options ro = {sizeof ro, want, level_set};
         s = df3 ? wisp_grid_read_df3(ctx, path, &g) : wisp_grid_read_vdb_grid(ctx, path, &ro, &g);
     }
     if (s) {

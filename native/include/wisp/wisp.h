@@ -440,6 +440,7 @@ WISP_API wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path
 
 /* Which grid of a .vdb to read, and how. */
 typedef struct wisp_vdb_read_options {
+    size_t size;          /* the caller sets sizeof(wisp_vdb_read_options) */
     const char *grid;     /* the grid's name; NULL or "" means "density" */
     int level_set_to_fog; /* 1: a level set is converted to a fog volume by OpenVDB's
                              tools::sdfToFogVolume (1 inside, 0 outside, a linear

@@ -115,7 +115,7 @@ class Df3Options_t(Structure):
 
 
 class VdbReadOptions_t(Structure):
-    _fields_ = [("grid", c_char_p), ("level_set_to_fog", c_int)]
+    _fields_ = [("size", c_size_t), ("grid", c_char_p), ("level_set_to_fog", c_int)]
 
 
 class VdbGridInfo_t(Structure):

@@ -110,7 +110,8 @@ class Grid(Handle):
         set with OpenVDB's sdfToFogVolume (else a level set is refused)."""
         ctx = context or default_context()
         p = _lib.GRID_P()
-        o = _lib.VdbReadOptions_t(_lib.cstr(grid), 1 if level_set_to_fog else 0)
+        o = _lib.VdbReadOptions_t(ctypes.sizeof(_lib.VdbReadOptions_t), _lib.cstr(grid),
+                                  1 if level_set_to_fog else 0)
         _lib.lib().wisp_grid_read_vdb_grid(ctx, _lib.cstr(path), ctypes.byref(o), ctypes.byref(p))
         return cls(context=ctx, _ptr=p)
 

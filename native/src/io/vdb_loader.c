@@ -20,6 +20,7 @@
 #include "atomic_file.h"
 #include "context.h"
 #include "grid.h"
+#include "struct_size.h"
 #include "vdb_module.h"
 
 static const vdb_host host = {
@@ -123,7 +124,11 @@ wisp_status vdb_grid_read(wisp_context *ctx, const char *path,
     if (!m)
         return wisp_fail(ctx, WISP_STATUS_UNSUPPORTED, "%s: cannot read .vdb: %s",
                          path ? path : "(null)", why);
-    return m->read(&host, ctx, path, opt, out);
+    wisp_vdb_read_options o = {sizeof o, NULL, 0};
+    wisp_status st;
+    if (opt && (st = struct_size_read(ctx, "wisp_vdb_read_options", &o, sizeof o, opt, sizeof o)))
+        return st;
+    return m->read(&host, ctx, path, &o, out);
 }
 
 wisp_status vdb_grid_list(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,

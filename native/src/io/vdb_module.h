@@ -25,7 +25,7 @@
 extern "C" {
 #endif
 
-#define VDB_MODULE_ABI 2
+#define VDB_MODULE_ABI 3
 #define VDB_MODULE_NAME "libwisp_vdb.so"
 #define VDB_MODULE_ENTRY "wisp_vdb_module"
 

@@ -709,7 +709,7 @@ static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const c
             st = lib_fail(r, st, path);
     } else {
         wisp_grid *g = NULL;
-        wisp_vdb_read_options o = {grid_name, level_set_to_fog};
+        wisp_vdb_read_options o = {sizeof o, grid_name, level_set_to_fog};
         st = vdb_grid_read(r->ctx, full, &o, &g);
         if (!st) {
             st = volume_set_grid_from(v, g);
