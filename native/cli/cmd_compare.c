@@ -97,9 +97,10 @@ int cmd_compare(int argc, char **argv)
         wisp_context_destroy(ctx);
         return CLI_USAGE;
     }
-    int w = wisp_image_width(A), h = wisp_image_height(A);
-    if (w != wisp_image_width(B) || h != wisp_image_height(B)) {
-        cli_error("compare", "sizes differ: %s is %dx%d, %s is %dx%d", a_path, w, h, b_path,
+    /* images are at most INT_MAX on a side (wisp_image_create) */
+    int w = (int)wisp_image_width(A), h = (int)wisp_image_height(A);
+    if ((size_t)w != wisp_image_width(B) || (size_t)h != wisp_image_height(B)) {
+        cli_error("compare", "sizes differ: %s is %dx%d, %s is %zux%zu", a_path, w, h, b_path,
                   wisp_image_width(B), wisp_image_height(B));
         wisp_image_destroy(A);
         wisp_image_destroy(B);
@@ -140,7 +141,7 @@ int cmd_compare(int argc, char **argv)
     int rc = CLI_OK;
     if (diff_path || sbs_path) {
         wisp_image *D = NULL, *S = NULL;
-        s = wisp_image_create(ctx, w, h, &D);
+        s = wisp_image_create(ctx, (size_t)w, (size_t)h, &D);
         if (s == WISP_STATUS_OK) {
             float *pd = wisp_image_pixels(D);
             for (size_t k = 0; k < 3 * n; k++)
@@ -149,7 +150,7 @@ int cmd_compare(int argc, char **argv)
                 s = wisp_image_write_png(D, diff_path, 8, !srgb);
         }
         if (s == WISP_STATUS_OK && sbs_path) {
-            s = wisp_image_create(ctx, 3 * w, h, &S);
+            s = wisp_image_create(ctx, 3 * (size_t)w, (size_t)h, &S);
             if (s == WISP_STATUS_OK) {
                 float *ps = wisp_image_pixels(S);
                 const float *src[3] = {pa, pb, wisp_image_pixels_const(D)};

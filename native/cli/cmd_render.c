@@ -244,7 +244,7 @@ int cmd_render(int argc, char **argv)
     } else if (!quiet) {
         double sec = stats.seconds > 0 ? stats.seconds : 1e-9;
         fprintf(stderr,
-                "wisp render: %s: %dx%d, %d thread%s, %.2f s, %llu camera rays, %llu shadow rays, "
+                "wisp render: %s: %zux%zu, %d thread%s, %.2f s, %llu camera rays, %llu shadow rays, "
                 "%.3g density samples/s\n",
                 out_path, wisp_image_width(img), wisp_image_height(img), wisp_context_threads(ctx),
                 wisp_context_threads(ctx) == 1 ? "" : "s", stats.seconds,

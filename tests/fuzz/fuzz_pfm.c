@@ -39,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_log(ctx, "wisp_image_read_pfm", s);
     FUZZ_ASSERT((s == WISP_STATUS_OK) == (im != NULL));
     if (s == WISP_STATUS_OK) {
-        int w = wisp_image_width(im), h = wisp_image_height(im);
+        size_t w = wisp_image_width(im), h = wisp_image_height(im);
         FUZZ_ASSERT(w > 0 && h > 0);
         size_t k = 0; /* the header may start with white space */
         while (k < size && (data[k] == ' ' || data[k] == '\t' || data[k] == '\r' || data[k] == '\n'))

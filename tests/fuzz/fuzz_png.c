@@ -44,7 +44,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (s == WISP_STATUS_OK) {
         static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
         FUZZ_ASSERT(size >= 8 && memcmp(data, sig, 8) == 0);
-        int w = wisp_image_width(lin), h = wisp_image_height(lin);
+        size_t w = wisp_image_width(lin), h = wisp_image_height(lin);
         FUZZ_ASSERT(w > 0 && h > 0);
         size_t n = (size_t)w * (size_t)h * 3;
         const float *a = wisp_image_pixels_const(lin);

@@ -121,7 +121,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             wisp_volume_get_bounds(v, lo, hi);
             fuzz_check_density(v, 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]), 2.5);
         }
-        int w = 0, h = 0;
+        size_t w = 0, h = 0;
         wisp_scene_image_size(scene, &w, &h);
         FUZZ_ASSERT(w > 0 && h > 0);
         if (render_is_small(scene)) {

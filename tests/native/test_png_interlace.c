@@ -67,7 +67,7 @@ static void check_case(wisp_context *ctx, int w, int h, int type, int bits)
     CHECK_OK(ctx, wisp_image_read_png(ctx, "interlace_plain.png", false, &plain));
     CHECK_OK(ctx, wisp_image_read_png(ctx, "interlace_adam7.png", false, &adam7));
     if (plain && adam7) {
-        CHECK(wisp_image_width(adam7) == w && wisp_image_height(adam7) == h);
+        CHECK(wisp_image_width(adam7) == (size_t)w && wisp_image_height(adam7) == (size_t)h);
         const float *p = wisp_image_pixels_const(plain), *q = wisp_image_pixels_const(adam7);
         int channels = type == PNG_COLOR_TYPE_RGB ? 3 : 1;
         float max = bits == 16 ? 65535.0f : 255.0f;

@@ -131,7 +131,7 @@ int main(void)
         for (size_t i = 0; a && i < 32 * 20 * 3; i++)
             mx = wisp_image_pixels_const(a)[i] > mx ? wisp_image_pixels_const(a)[i] : mx;
         CHECK(mx > 0.5f);
-        int w = 0, h = 0;
+        size_t w = 0, h = 0;
         wisp_scene_image_size(built, &w, &h);
         CHECK(w == 32 && h == 20);
         CHECK(wisp_scene_volume_count(built) == 1 && !strcmp(wisp_scene_volume_name(built, 0), "puff"));

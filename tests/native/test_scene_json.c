@@ -39,7 +39,7 @@ static void test_smallest(wisp_context *ctx)
     CHECK(wisp_scene_volume_count(s) == 1);
     CHECK(!strcmp(wisp_scene_volume_name(s, 0), "volume0"));
     CHECK(!strcmp(wisp_volume_model(wisp_scene_volume(s, 0)), "cloud"));
-    int w, h;
+    size_t w, h;
     wisp_scene_image_size(s, &w, &h);
     CHECK(w == 640 && h == 360 && s->spp == 1);
 

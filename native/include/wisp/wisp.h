@@ -531,7 +531,7 @@ WISP_API const char *wisp_scene_volume_name(const wisp_scene *scene, size_t inde
 WISP_API wisp_status wisp_scene_find_volume(const wisp_scene *scene, const char *name,
                                             size_t *index);
 /* The image size the scene asks for (default 640 x 360); 0 x 0 for NULL. */
-WISP_API void wisp_scene_image_size(const wisp_scene *scene, int *width, int *height);
+WISP_API void wisp_scene_image_size(const wisp_scene *scene, size_t *width, size_t *height);
 /* The seed of the path integrator's random streams (the scene's
  * march.seed): renders with two seeds measure its noise.  Not while the
  * scene is being rendered.  NULL scene: no-op. */
@@ -645,12 +645,14 @@ WISP_API void wisp_render_options_default(wisp_render_options *opt);
 WISP_API wisp_status wisp_render(const wisp_scene *scene, const wisp_render_options *opt,
                                  wisp_progress_fn progress, void *user, wisp_image **out);
 
-/* A black width x height image (both >= 1; WISP_STATUS_OUT_OF_MEMORY when
+/* A black width x height image (both >= 1 and at most INT_MAX, else
+ * WISP_STATUS_INVALID_ARGUMENT; WISP_STATUS_OUT_OF_MEMORY when
  * 12 * width * height bytes overflow or exceed the allocation limit). */
-WISP_API wisp_status wisp_image_create(wisp_context *ctx, int width, int height, wisp_image **out);
+WISP_API wisp_status wisp_image_create(wisp_context *ctx, size_t width, size_t height,
+                                       wisp_image **out);
 WISP_API void wisp_image_destroy(wisp_image *image);
-WISP_API int wisp_image_width(const wisp_image *image);
-WISP_API int wisp_image_height(const wisp_image *image);
+WISP_API size_t wisp_image_width(const wisp_image *image);
+WISP_API size_t wisp_image_height(const wisp_image *image);
 /* Linear RGB, 3 floats per pixel, rows top to bottom; owned by the image. */
 WISP_API float *wisp_image_pixels(wisp_image *image);
 WISP_API const float *wisp_image_pixels_const(const wisp_image *image);

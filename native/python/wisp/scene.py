@@ -167,7 +167,7 @@ class Scene(Handle):
 
     @property
     def image_size(self):
-        w, h = ctypes.c_int(), ctypes.c_int()
+        w, h = ctypes.c_size_t(), ctypes.c_size_t()
         _lib.lib().wisp_scene_image_size(self, ctypes.byref(w), ctypes.byref(h))
         return w.value, h.value
 

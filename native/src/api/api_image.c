@@ -3,6 +3,7 @@
  * OpenEXR writing and reading (io_exr.c), PNG through a view transform
  * (io_png.c, view.c) and the view curve itself.  Arguments are checked
  * here; the writers assume them valid. */
+#include <limits.h>
 #include <math.h>
 
 #include "context.h"
@@ -51,16 +52,22 @@ wisp_status wisp_image_write_png_view(const wisp_image *image, const char *path,
 /* ---- the image object (image.c) and its PNG and PFM files (io_png.c,
  * io_pfm.c) ------------------------------------------------------------- */
 
-wisp_status wisp_image_create(wisp_context *ctx, int width, int height, wisp_image **out)
+wisp_status wisp_image_create(wisp_context *ctx, size_t width, size_t height, wisp_image **out)
 {
     if (!out)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "wisp_image_create: out is NULL");
-    return image_alloc(ctx, width, height, out);
+    if (width > INT_MAX || height > INT_MAX) {
+        *out = NULL;
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "image size %zu x %zu: a side above %d pixels (a negative number "
+                         "converted to size_t?)", width, height, INT_MAX);
+    }
+    return image_alloc(ctx, (int)width, (int)height, out);
 }
 
 void wisp_image_destroy(wisp_image *image) { image_destroy(image); }
-int wisp_image_width(const wisp_image *image) { return image ? image->width : 0; }
-int wisp_image_height(const wisp_image *image) { return image ? image->height : 0; }
+size_t wisp_image_width(const wisp_image *image) { return image ? (size_t)image->width : 0; }
+size_t wisp_image_height(const wisp_image *image) { return image ? (size_t)image->height : 0; }
 float *wisp_image_pixels(wisp_image *image) { return image ? image->pixels : NULL; }
 const float *wisp_image_pixels_const(const wisp_image *image) { return image ? image->pixels : NULL; }
 

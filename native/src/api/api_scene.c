@@ -132,12 +132,12 @@ wisp_status wisp_scene_find_volume(const wisp_scene *scene, const char *name, si
                      scene->volume_count ? "volumes: " : "the scene has no volumes", list);
 }
 
-void wisp_scene_image_size(const wisp_scene *scene, int *width, int *height)
+void wisp_scene_image_size(const wisp_scene *scene, size_t *width, size_t *height)
 {
     if (width)
-        *width = scene ? scene->width : 0;
+        *width = scene ? (size_t)scene->width : 0;
     if (height)
-        *height = scene ? scene->height : 0;
+        *height = scene ? (size_t)scene->height : 0;
 }
 
 void wisp_scene_set_seed(wisp_scene *scene, uint32_t seed)
