@@ -1,6 +1,6 @@
-/* image.h: layer 7, the linear RGB float image behind wisp_image, the
- * encodings its writers share (sRGB transfer, POV-Ray's quantisation) and
- * the writers api_image.c exposes. */
+/* image.h: the linear RGB float image behind wisp_image, the encodings its
+ * writers share (sRGB transfer, POV-Ray's quantisation) and the writers and
+ * readers the API boundary (api_image.c) wraps. */
 #ifndef WISP_IMAGE_H
 #define WISP_IMAGE_H
 

@@ -151,13 +151,13 @@ static wisp_status bake_run(const wisp_volume *v, size_t nx, size_t ny, size_t n
 }
 
 wisp_status volume_bake_into(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
-                           wisp_progress_fn progress, void *user, float *out)
+                             wisp_progress_fn progress, void *user, float *out)
 {
     return bake_run(v, nx, ny, nz, t, progress, user, out, 1);
 }
 
 wisp_status volume_bake(const wisp_volume *v, size_t nx, size_t ny, size_t nz, double t,
-                      wisp_progress_fn progress, void *user, wisp_grid **out)
+                        wisp_progress_fn progress, void *user, wisp_grid **out)
 {
     if (!out)
         return v ? wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "bake: out is NULL")

@@ -152,7 +152,7 @@ wisp_status volume_get_param(const wisp_volume *v, const char *name, double *val
 /* ---- bounds, primitives, grid data ------------------------------------ */
 
 wisp_status volume_set_bounds(wisp_volume *v, const double min[3], const double max[3],
-                                   wisp_bounds_shape shape)
+                              wisp_bounds_shape shape)
 {
     if (!v)
         return WISP_STATUS_INVALID_ARGUMENT;
@@ -255,8 +255,7 @@ static wisp_status check_grid_model(const wisp_volume *v, const char *what)
     return WISP_STATUS_OK;
 }
 
-wisp_status volume_set_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz,
-                                 const float *data)
+wisp_status volume_set_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz, const float *data)
 {
     if (!v)
         return WISP_STATUS_INVALID_ARGUMENT;
@@ -367,7 +366,7 @@ float volume_density(const wisp_volume *v, double x, double y, double z, double 
 }
 
 void volume_density_batch(const wisp_volume *v, size_t n, const float *x, const float *y,
-                               const float *z, float t, float *out)
+                          const float *z, float t, float *out)
 {
     if (!out)
         return;

@@ -161,8 +161,7 @@ static void encode_row32(const float *src, size_t n, double k, unsigned char *ds
  * to atomic_file's fsync.) */
 #define DF3_WRITE_BYTES ((size_t)4 << 20)
 
-wisp_status df3_write(const wisp_grid *grid, const char *path,
-                                const wisp_df3_options *opt)
+wisp_status df3_write(const wisp_grid *grid, const char *path, const wisp_df3_options *opt)
 {
     if (!grid)
         return WISP_STATUS_INVALID_ARGUMENT;

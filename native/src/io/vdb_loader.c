@@ -115,8 +115,8 @@ wisp_status vdb_grid_write(const wisp_grid *grid, const char *path)
     return m->write(&host, grid, path);
 }
 
-wisp_status vdb_grid_read(wisp_context *ctx, const char *path,
-                                    const wisp_vdb_read_options *opt, wisp_grid **out)
+wisp_status vdb_grid_read(wisp_context *ctx, const char *path, const wisp_vdb_read_options *opt,
+                          wisp_grid **out)
 {
     if (out)
         *out = NULL;
@@ -132,7 +132,7 @@ wisp_status vdb_grid_read(wisp_context *ctx, const char *path,
 }
 
 wisp_status vdb_grid_list(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
-                                size_t cap, size_t *count)
+                          size_t cap, size_t *count)
 {
     if (!count || (cap && !out))
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
