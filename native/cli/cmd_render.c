@@ -286,7 +286,7 @@ int cmd_render(int argc, char **argv)
         return CLI_INTERRUPTED;
     }
     wisp_image *img = NULL;
-    wisp_render_stats stats;
+    wisp_render_stats stats = {.size = sizeof stats};
     int rc = CLI_OK;
     char *frame_path = NULL;
     for (long frame = frames_arg ? frame_a : 0; rc == CLI_OK && frame <= (frames_arg ? frame_b : 0); frame++) {
@@ -309,6 +309,7 @@ int cmd_render(int argc, char **argv)
     wisp_image_destroy(img);
     img = NULL;
     memset(&stats, 0, sizeof stats);
+    stats.size = sizeof stats;
     uint64_t source = 0;
     if ((tile_arg || merge_tiles) && !cli_tile_source("render", scene_path, &opt, seed, &source)) {
         rc = CLI_USAGE;
@@ -320,9 +321,9 @@ int cmd_render(int argc, char **argv)
             break;
         s = WISP_STATUS_OK;
     } else if (tile_arg) {
-        int w, h;
+        size_t w, h;
         wisp_scene_image_size(scene, &w, &h);
-        h = opt.height ? opt.height : h;
+        h = opt.height ? (size_t)opt.height : h;
         size_t r0, r1;
         if (wisp_brick_range(ctx, (size_t)h, (int)tile_k, (int)tile_n, &r0, &r1)) {
             cli_error("render", "--tile %s: %s", tile_arg, wisp_context_last_error(ctx));
@@ -361,7 +362,7 @@ int cmd_render(int argc, char **argv)
     } else if (!quiet) {
         double sec = stats.seconds > 0 ? stats.seconds : 1e-9;
         fprintf(stderr,
-                "wisp render: %s: %dx%d, %d thread%s, %.2f s, %llu camera rays, %llu shadow rays, "
+                "wisp render: %s: %zux%zu, %d thread%s, %.2f s, %llu camera rays, %llu shadow rays, "
                 "%.3g density samples/s\n",
                 out_file, wisp_image_width(img), wisp_image_height(img), wisp_context_threads(ctx),
                 wisp_context_threads(ctx) == 1 ? "" : "s", stats.seconds,

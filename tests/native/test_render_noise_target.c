@@ -52,7 +52,7 @@ static wisp_image *render(wisp_context *ctx, int seed, const char *target, uint6
     wisp_render_options opt;
     wisp_render_options_default(&opt);
     opt.spp = SPP;
-    wisp_render_stats st;
+    wisp_render_stats st = {.size = sizeof st};
     wisp_image *im = NULL;
     if (wisp_render_with_stats(s, &opt, NULL, NULL, &im, &st) != WISP_STATUS_OK) {
         fprintf(stderr, "render failed: %s\n", wisp_context_last_error(ctx));

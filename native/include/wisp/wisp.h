@@ -9,7 +9,8 @@
  * Conventions used throughout:
  * - Every fallible call returns a wisp_status; WISP_STATUS_OK is 0.  The
  *   detailed message ("scene.json: volumes[0].params.octaves: 40 is above the
- *   maximum 16") is kept on the context, see wisp_context_last_error().
+ *   maximum 16") is kept per context and per calling thread, see
+ *   wisp_context_last_error().
  * - Objects are opaque handles made by wisp_X_create() or a loader and freed by
  *   wisp_X_destroy(); destroying NULL is a no-op.  An object keeps a pointer to
  *   the context it was made from: destroy every object before its context.
@@ -19,13 +20,22 @@
  * - World space is right-handed, Z up, metres (as Blender).  Colours are linear
  *   RGB floats.
  * - Sizes are size_t; every dimension product is overflow-checked.
+ * - Every options, stats and record struct a caller fills or passes opens
+ *   with `size_t size`, which the caller sets to sizeof the struct it was
+ *   compiled with (the _default() functions do it).  A library newer than
+ *   the caller's header reads only that many bytes and gives later fields
+ *   their defaults; a size of 0, below the first version's or above this
+ *   library's struct is refused with WISP_STATUS_INVALID_ARGUMENT and a
+ *   message naming the struct.  New fields are only ever appended.
  * - Long calls take a wisp_progress_fn; returning false cancels the work and
  *   the call returns WISP_STATUS_CANCELLED, leaving no partial output.
  *
  * Thread safety: a context may be used by one thread at a time for calls that
- * create objects or report errors.  Committed objects (noise, volume, scene,
- * grid, image) may be read from many threads at once.  Distinct contexts are
- * fully independent.  There is no global mutable state.
+ * create objects or change them.  Committed objects (noise, volume, scene,
+ * grid, image) may be read from many threads at once, and calls on them that
+ * fail at the same time in different threads each keep their own message.
+ * Distinct contexts are fully independent.  The only global state is that
+ * per-thread message store.
  */
 #ifndef WISP_WISP_H
 #define WISP_WISP_H
@@ -92,8 +102,11 @@ WISP_API void wisp_context_destroy(wisp_context *ctx);
 WISP_API wisp_status wisp_context_set_threads(wisp_context *ctx, int threads);
 WISP_API int wisp_context_threads(const wisp_context *ctx);
 WISP_API void wisp_context_set_log(wisp_context *ctx, wisp_log_fn fn, void *user);
-/* The message of the last failed call on this context ("" if none).  Owned by
- * the context; valid until the next call on it. */
+/* The message of the last failed call on this context made by the calling
+ * thread ("" if none): two threads failing at once each read their own.  A
+ * thread keeps the messages of the 4 contexts it most recently failed on.
+ * Owned by the library; valid until the calling thread's next call on the
+ * context. */
 WISP_API const char *wisp_context_last_error(const wisp_context *ctx);
 
 /* ------------------------------------------------------------------------ */
@@ -115,6 +128,7 @@ typedef enum wisp_noise_fractal {
 } wisp_noise_fractal;
 
 typedef struct wisp_noise_desc {
+    size_t size;      /* sizeof(wisp_noise_desc), set by wisp_noise_desc_default */
     wisp_noise_basis basis;
     wisp_noise_fractal fractal;
     uint32_t seed;
@@ -125,7 +139,7 @@ typedef struct wisp_noise_desc {
 
 typedef struct wisp_noise wisp_noise;
 
-/* Fills desc with the defaults: improved, no fractal, seed 0, 6 octaves,
+/* Fills desc with the defaults: size, improved, no fractal, seed 0, 6 octaves,
  * lacunarity 2, gain 0.5. */
 WISP_API void wisp_noise_desc_default(wisp_noise_desc *desc);
 /* Validates desc and builds its tables (about 1.1 MB, owned by *out; free
@@ -272,6 +286,7 @@ typedef enum wisp_primitive_type {
 } wisp_primitive_type;
 
 typedef struct wisp_primitive {
+    size_t size; /* sizeof(wisp_primitive) */
     wisp_primitive_type type;
     double center[3];
     double radius;
@@ -394,6 +409,21 @@ WISP_API float *wisp_grid_data(wisp_grid *grid);
 WISP_API const float *wisp_grid_data_const(const wisp_grid *grid);
 /* Bytes that nx*ny*nz floats need, or 0 on overflow. */
 WISP_API size_t wisp_grid_byte_size(size_t nx, size_t ny, size_t nz);
+/* The grid size wisp bakes bounds min..max at for a resolution: res voxels
+ * along the longest side, the others in proportion, floor(res * side /
+ * longest + 0.5) (halves round up), at least 1; the POV-Ray export, the
+ * pov37 density cache and the Blender add-on all size their grids so.
+ * INVALID_ARGUMENT (no context, no message) for NULL pointers, res outside
+ * 1..65535 or bounds not finite. */
+WISP_API wisp_status wisp_grid_dims_for_res(const double min[3], const double max[3], int res,
+                                            size_t dims[3]);
+/* A name as it may appear in a file name and a POV-Ray string: ASCII
+ * letters, digits, '-' and '_' kept, every other byte '_' (so a UTF-8
+ * letter becomes one '_' per byte).  Writes at most len - 1 bytes and a
+ * NUL into buf (len >= 1) and returns the length written; NULL or "" give
+ * "" and 0, and the caller picks a fallback (the export writes
+ * "volume<index>"). */
+WISP_API size_t wisp_safe_name(const char *name, char *buf, size_t len);
 
 /* Samples the volume's density at the centre of every voxel of an
  * nx x ny x nz grid over its bounds, at time t, with the context's threads.
@@ -463,6 +493,7 @@ WISP_API wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *path
                                       wisp_brick_info *info, wisp_grid **out);
 
 typedef struct wisp_df3_options {
+    size_t size;   /* sizeof(wisp_df3_options), set by wisp_df3_options_default */
     int bits;      /* 8, 16 or 32 (default 16) */
     double scale;  /* density that the largest integer stands for; 0 = the grid's max
                       (or 1 if the grid is all zero).  Values above scale clip. */
@@ -497,6 +528,7 @@ WISP_API wisp_status wisp_grid_write_vdb(const wisp_grid *grid, const char *path
 
 /* Which grid of a .vdb to read, and how. */
 typedef struct wisp_vdb_read_options {
+    size_t size;          /* the caller sets sizeof(wisp_vdb_read_options) */
     const char *grid;     /* the grid's name; NULL or "" means "density" */
     int level_set_to_fog; /* 1: a level set is converted to a fog volume by OpenVDB's
                              tools::sdfToFogVolume (1 inside, 0 outside, a linear
@@ -597,17 +629,11 @@ WISP_API const char *wisp_scene_volume_name(const wisp_scene *scene, size_t inde
 WISP_API wisp_status wisp_scene_find_volume(const wisp_scene *scene, const char *name,
                                             size_t *index);
 /* The image size the scene asks for (default 640 x 360); 0 x 0 for NULL. */
-WISP_API void wisp_scene_image_size(const wisp_scene *scene, int *width, int *height);
+WISP_API void wisp_scene_image_size(const wisp_scene *scene, size_t *width, size_t *height);
 /* The seed of the path integrator's random streams (the scene's
  * march.seed): renders with two seeds measure its noise.  Not while the
  * scene is being rendered.  NULL scene: no-op. */
 WISP_API void wisp_scene_set_seed(wisp_scene *scene, uint32_t seed);
-
-/* ------------------------------------------------------------------------ */
-/* Rendering (layers 5-6) and images                                         */
-/* ------------------------------------------------------------------------ */
-
-typedef struct wisp_image wisp_image;
 
 typedef enum wisp_integrator {
     WISP_INTEGRATOR_SCENE = -1, /* as the scene file says */
@@ -617,18 +643,92 @@ typedef enum wisp_integrator {
                                  * reference the others are checked against */
 } wisp_integrator;
 
+/* Building a scene without a file.  wisp_scene_create makes an empty scene
+ * with every setting at the scene file's default (docs/scene-format.md):
+ * 640 x 360, 1 sample, the default sun, the default background, no
+ * volumes and the placeholder camera (from the front, slightly above,
+ * 6 m from the origin, fov 40; a builder scene is not framed for you).
+ * Each setter replaces its part (add_volume appends); values are checked
+ * as the reader checks the same keys, a failed call changes nothing and
+ * its message names the call and the field.  wisp_scene_commit ends the
+ * building: only then may the scene be rendered or exported, and after it
+ * every setter fails.  A scene from a file is committed when it loads. */
+typedef struct wisp_camera_desc {
+    size_t size;        /* sizeof(wisp_camera_desc), set by wisp_camera_desc_default */
+    int orthographic;   /* 0 perspective, 1 orthographic */
+    double position[3], look_at[3], up[3]; /* up need not be orthogonal; not zero */
+    double fov;         /* perspective: horizontal angle, degrees, (0, 180) */
+    double width;       /* orthographic: image width, metres, > 0 */
+} wisp_camera_desc;
+
+typedef struct wisp_light_desc {
+    size_t size;        /* sizeof(wisp_light_desc), set by wisp_light_desc_default */
+    int point;          /* 0 directional (a sun), 1 point */
+    double direction[3]; /* directional: the way the light travels, not zero (normalised) */
+    double position[3]; /* point */
+    double color[3];    /* >= 0 */
+    double fade_distance, fade_power; /* point: POV-Ray fade; distance 0: none; power in (0, 100] */
+    double angle;       /* directional: angular diameter, degrees, [0, 180) */
+} wisp_light_desc;
+
+typedef struct wisp_optics_desc {
+    size_t size;        /* sizeof(wisp_optics_desc), set by wisp_optics_desc_default */
+    double absorption[3], scattering[3], emission[3]; /* per unit density, >= 0 */
+    double extinction;  /* x in sigma_t = d (A + x S), >= 0 (default 1) */
+    size_t phase;       /* index into the phase table (wisp_phase_get_info) */
+    double phase_params[4]; /* its parameters, in table order (the first
+                             * param_count are read; defaults from the table) */
+    int self_shadow;    /* 1 (default): light is attenuated inside the volume */
+    int shadow;         /* on solids: 0 by density (default), 1 by bounds, 2 none */
+} wisp_optics_desc;
+
+/* The defaults: the placeholder camera above; the default sun; a volume's
+ * default optics (absorption 0.05, scattering 1, no emission, extinction
+ * 1, isotropic, self-shadowed, shadowing by density). */
+WISP_API void wisp_camera_desc_default(wisp_camera_desc *cam);
+WISP_API void wisp_light_desc_default(wisp_light_desc *light);
+WISP_API void wisp_optics_desc_default(wisp_optics_desc *optics);
+
+WISP_API wisp_status wisp_scene_create(wisp_context *ctx, wisp_scene **out);
+WISP_API wisp_status wisp_scene_set_camera(wisp_scene *scene, const wisp_camera_desc *cam);
+/* Replaces all lights with count lights (0: darkness but for ambient). */
+WISP_API wisp_status wisp_scene_set_lights(wisp_scene *scene, const wisp_light_desc *lights,
+                                           size_t count);
+/* Appends a volume: the scene takes ownership of volume (committed by now,
+ * or committed here) on success only.  name: 1..63 letters, digits, '_',
+ * '-', '.' (not first), unique in the scene; NULL gives "volume<i>".
+ * optics NULL means the defaults. */
+WISP_API wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name,
+                                           wisp_volume *volume, const wisp_optics_desc *optics);
+/* A plain background colour and the ambient light (both >= 0). */
+WISP_API wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
+                                               const double ambient[3]);
+/* Image size (1..65536 each) and samples per pixel (1..65536). */
+WISP_API wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp);
+/* The integrator (EXACT, POV37 or PATH). */
+WISP_API wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integrator);
+WISP_API wisp_status wisp_scene_commit(wisp_scene *scene);
+
+/* ------------------------------------------------------------------------ */
+/* Rendering (layers 5-6) and images                                         */
+/* ------------------------------------------------------------------------ */
+
+typedef struct wisp_image wisp_image;
+
+
 /* Overrides of the scene's settings; 0 / WISP_INTEGRATOR_SCENE keep them.
  * width, height: pixels (>= 0); spp: samples per pixel (0..65536; 1 puts
  * each pixel's ray through its centre, as POV-Ray; more are stratified and
  * box-filtered).  docs/rendering.md describes both integrators. */
 typedef struct wisp_render_options {
+    size_t size; /* sizeof(wisp_render_options), set by wisp_render_options_default */
     int width, height, spp;
     wisp_integrator integrator;
     double time; /* wisp time in seconds passed to every density (default 0) */
 } wisp_render_options;
 
-/* Fills opt with "keep the scene's settings": sizes 0, integrator
- * WISP_INTEGRATOR_SCENE, time 0. */
+/* Fills opt with "keep the scene's settings": size, image sizes 0,
+ * integrator WISP_INTEGRATOR_SCENE, time 0. */
 WISP_API void wisp_render_options_default(wisp_render_options *opt);
 /* Renders with the context's threads; the image is the same for any thread
  * count.  *out is a linear RGB float image to destroy with wisp_image_destroy.
@@ -643,12 +743,14 @@ WISP_API void wisp_render_options_default(wisp_render_options *opt);
 WISP_API wisp_status wisp_render(const wisp_scene *scene, const wisp_render_options *opt,
                                  wisp_progress_fn progress, void *user, wisp_image **out);
 
-/* A black width x height image (both >= 1; WISP_STATUS_OUT_OF_MEMORY when
+/* A black width x height image (both >= 1 and at most INT_MAX, else
+ * WISP_STATUS_INVALID_ARGUMENT; WISP_STATUS_OUT_OF_MEMORY when
  * 12 * width * height bytes overflow or exceed the allocation limit). */
-WISP_API wisp_status wisp_image_create(wisp_context *ctx, int width, int height, wisp_image **out);
+WISP_API wisp_status wisp_image_create(wisp_context *ctx, size_t width, size_t height,
+                                       wisp_image **out);
 WISP_API void wisp_image_destroy(wisp_image *image);
-WISP_API int wisp_image_width(const wisp_image *image);
-WISP_API int wisp_image_height(const wisp_image *image);
+WISP_API size_t wisp_image_width(const wisp_image *image);
+WISP_API size_t wisp_image_height(const wisp_image *image);
 /* Linear RGB, 3 floats per pixel, rows top to bottom; owned by the image. */
 WISP_API float *wisp_image_pixels(wisp_image *image);
 WISP_API const float *wisp_image_pixels_const(const wisp_image *image);
@@ -727,13 +829,15 @@ WISP_API void wisp_scene_image_view(const wisp_scene *scene, double *exposure, w
  * Counts are totals over all threads and samples (identical for any thread
  * count); seconds is wall-clock time of the render call. */
 typedef struct wisp_render_stats {
+    size_t size;              /* the caller sets sizeof(wisp_render_stats) */
     uint64_t camera_rays;     /* primary rays: width * height * spp, fewer with march.noise_target */
     uint64_t shadow_rays;     /* rays towards lights (from volume samples and solids) */
     uint64_t density_samples; /* density evaluations, view and shadow rays together */
     double seconds;
 } wisp_render_stats;
 
-/* wisp_render, also filling *stats (may be NULL).  Same contract otherwise. */
+/* wisp_render, also filling *stats (may be NULL; else stats->size set by
+ * the caller, the rest is written).  Same contract otherwise. */
 WISP_API wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,
                                             wisp_progress_fn progress, void *user, wisp_image **out,
                                             wisp_render_stats *stats);
@@ -751,6 +855,7 @@ WISP_API wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render
 /* ------------------------------------------------------------------------ */
 
 typedef struct wisp_pov_options {
+    size_t size;  /* sizeof(wisp_pov_options), set by wisp_pov_options_default */
     int res;      /* voxels along the longest side of each volume's bounds (default 64) */
     int bits;     /* df3 bits: 8, 16 or 32 (default 16) */
     double time;  /* wisp time (default 0) */
@@ -758,7 +863,7 @@ typedef struct wisp_pov_options {
     int width, height; /* 0 = the scene's image size */
 } wisp_pov_options;
 
-/* Fills opt with the defaults: res 64, bits 16, time 0, frame -1, width and
+/* Fills opt with the defaults: size, res 64, bits 16, time 0, frame -1, width and
  * height 0 (the scene's). */
 WISP_API void wisp_pov_options_default(wisp_pov_options *opt);
 /* Writes path (.pov) and one df3 per volume beside it, named

@@ -83,7 +83,7 @@ LOG_FN = CFUNCTYPE(None, c_void_p, c_int, c_char_p)
 
 
 class NoiseDesc_t(Structure):
-    _fields_ = [("basis", c_int), ("fractal", c_int), ("seed", c_uint32), ("octaves", c_float),
+    _fields_ = [("size", c_size_t), ("basis", c_int), ("fractal", c_int), ("seed", c_uint32), ("octaves", c_float),
                 ("lacunarity", c_float), ("gain", c_float)]
 
 
@@ -105,17 +105,17 @@ class PhaseInfo_t(Structure):
 
 
 class Primitive_t(Structure):
-    _fields_ = [("type", c_int), ("center", c_double * 3), ("radius", c_double),
+    _fields_ = [("size", c_size_t), ("type", c_int), ("center", c_double * 3), ("radius", c_double),
                 ("radii", c_double * 3), ("min", c_double * 3), ("max", c_double * 3),
                 ("rounding", c_double), ("strength", c_double)]
 
 
 class Df3Options_t(Structure):
-    _fields_ = [("bits", c_int), ("scale", c_double), ("pad", c_int)]
+    _fields_ = [("size", c_size_t), ("bits", c_int), ("scale", c_double), ("pad", c_int)]
 
 
 class VdbReadOptions_t(Structure):
-    _fields_ = [("grid", c_char_p), ("level_set_to_fog", c_int)]
+    _fields_ = [("size", c_size_t), ("grid", c_char_p), ("level_set_to_fog", c_int)]
 
 
 class VdbGridInfo_t(Structure):
@@ -127,17 +127,37 @@ class VdbGridInfo_t(Structure):
 
 
 class RenderOptions_t(Structure):
-    _fields_ = [("width", c_int), ("height", c_int), ("spp", c_int), ("integrator", c_int),
+    _fields_ = [("size", c_size_t), ("width", c_int), ("height", c_int), ("spp", c_int),
+                ("integrator", c_int),
                 ("time", c_double)]
 
 
 class RenderStats_t(Structure):
-    _fields_ = [("camera_rays", c_uint64), ("shadow_rays", c_uint64),
+    _fields_ = [("size", c_size_t), ("camera_rays", c_uint64), ("shadow_rays", c_uint64),
                 ("density_samples", c_uint64), ("seconds", c_double)]
 
 
+class CameraDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("orthographic", c_int), ("position", c_double * 3),
+                ("look_at", c_double * 3), ("up", c_double * 3), ("fov", c_double),
+                ("width", c_double)]
+
+
+class LightDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("point", c_int), ("direction", c_double * 3),
+                ("position", c_double * 3), ("color", c_double * 3), ("fade_distance", c_double),
+                ("fade_power", c_double), ("angle", c_double)]
+
+
+class OpticsDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("absorption", c_double * 3), ("scattering", c_double * 3),
+                ("emission", c_double * 3), ("extinction", c_double), ("phase", c_size_t),
+                ("phase_params", c_double * 4), ("self_shadow", c_int), ("shadow", c_int)]
+
+
 class PovOptions_t(Structure):
-    _fields_ = [("res", c_int), ("bits", c_int), ("time", c_double), ("frame", c_int),
+    _fields_ = [("size", c_size_t), ("res", c_int), ("bits", c_int), ("time", c_double),
+                ("frame", c_int),
                 ("width", c_int), ("height", c_int)]
 
 
@@ -220,20 +240,33 @@ _SIGNATURES = {
     "wisp_scene_load": (ST, [CTX_P, c_char_p, POINTER(SCENE_P)]),
     "wisp_scene_parse": (ST, [CTX_P, c_char_p, c_char_p, c_char_p, POINTER(SCENE_P)]),
     "wisp_scene_destroy": (None, [SCENE_P]),
+    "wisp_camera_desc_default": (None, [POINTER(CameraDesc_t)]),
+    "wisp_light_desc_default": (None, [POINTER(LightDesc_t)]),
+    "wisp_optics_desc_default": (None, [POINTER(OpticsDesc_t)]),
+    "wisp_scene_create": (ST, [CTX_P, POINTER(SCENE_P)]),
+    "wisp_scene_set_camera": (ST, [SCENE_P, POINTER(CameraDesc_t)]),
+    "wisp_scene_set_lights": (ST, [SCENE_P, POINTER(LightDesc_t), c_size_t]),
+    "wisp_scene_add_volume": (ST, [SCENE_P, c_char_p, VOLUME_P, POINTER(OpticsDesc_t)]),
+    "wisp_scene_set_background": (ST, [SCENE_P, D3, D3]),
+    "wisp_scene_set_image": (ST, [SCENE_P, c_int, c_int, c_int]),
+    "wisp_scene_set_integrator": (ST, [SCENE_P, c_int]),
+    "wisp_scene_commit": (ST, [SCENE_P]),
+    "wisp_grid_dims_for_res": (c_int, [D3, D3, c_int, c_size_t * 3]),
+    "wisp_safe_name": (c_size_t, [c_char_p, c_char_p, c_size_t]),
     "wisp_scene_volume_count": (c_size_t, [SCENE_P]),
     "wisp_scene_volume": (VOLUME_P, [SCENE_P, c_size_t]),
     "wisp_scene_volume_name": (c_char_p, [SCENE_P, c_size_t]),
     "wisp_scene_find_volume": (ST, [SCENE_P, c_char_p, POINTER(c_size_t)]),
-    "wisp_scene_image_size": (None, [SCENE_P, POINTER(c_int), POINTER(c_int)]),
+    "wisp_scene_image_size": (None, [SCENE_P, POINTER(c_size_t), POINTER(c_size_t)]),
     "wisp_render_options_default": (None, [POINTER(RenderOptions_t)]),
     "wisp_render": (ST, [SCENE_P, POINTER(RenderOptions_t), PROGRESS_FN, c_void_p,
                          POINTER(IMAGE_P)]),
     "wisp_render_with_stats": (ST, [SCENE_P, POINTER(RenderOptions_t), PROGRESS_FN, c_void_p,
                                     POINTER(IMAGE_P), POINTER(RenderStats_t)]),
-    "wisp_image_create": (ST, [CTX_P, c_int, c_int, POINTER(IMAGE_P)]),
+    "wisp_image_create": (ST, [CTX_P, c_size_t, c_size_t, POINTER(IMAGE_P)]),
     "wisp_image_destroy": (None, [IMAGE_P]),
-    "wisp_image_width": (c_int, [IMAGE_P]),
-    "wisp_image_height": (c_int, [IMAGE_P]),
+    "wisp_image_width": (c_size_t, [IMAGE_P]),
+    "wisp_image_height": (c_size_t, [IMAGE_P]),
     "wisp_image_pixels": (POINTER(c_float), [IMAGE_P]),
     "wisp_image_pixels_const": (POINTER(c_float), [IMAGE_P]),
     "wisp_image_write_png": (ST, [IMAGE_P, c_char_p, c_int, c_bool]),

@@ -8,6 +8,7 @@
 #include "context.h"
 #include "render.h"
 #include "scene.h"
+#include "struct_size.h"
 
 /* Largest supersampling the API accepts: more is never useful and the
  * per-pixel loop counts in int. */
@@ -18,6 +19,7 @@ void wisp_render_options_default(wisp_render_options *opt)
     if (!opt)
         return;
     memset(opt, 0, sizeof *opt);
+    opt->size = sizeof *opt;
     opt->integrator = WISP_INTEGRATOR_SCENE;
 }
 
@@ -25,18 +27,27 @@ wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options 
                              int row1, wisp_progress_fn progress, void *user, wisp_image **out,
                              wisp_render_stats *stats)
 {
-    if (stats)
-        memset(stats, 0, sizeof *stats);
     if (!scene || !out)
         return wisp_fail(scene ? scene->ctx : NULL, WISP_STATUS_INVALID_ARGUMENT,
                          "wisp_render: scene and out must not be NULL");
     *out = NULL;
     wisp_context *ctx = scene->ctx;
+    if (scene->building)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "wisp_render: the scene is still being built (call wisp_scene_commit)");
+    wisp_render_stats st;
+    memset(&st, 0, sizeof st);
+    st.size = sizeof st;
+    wisp_status s;
+    if (stats && (s = struct_size_write(ctx, "wisp_render_stats", stats, &st, sizeof st,
+                                        sizeof st)) != WISP_STATUS_OK)
+        return s;
     wisp_render_options def;
-    if (!opt) {
-        wisp_render_options_default(&def);
-        opt = &def;
-    }
+    wisp_render_options_default(&def);
+    if (opt && (s = struct_size_read(ctx, "wisp_render_options", &def, sizeof def, opt,
+                                     sizeof def)) != WISP_STATUS_OK)
+        return s;
+    opt = &def;
     if (opt->width < 0 || opt->height < 0)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "render: width and height must be positive (0 keeps the scene's), got %d x %d",
@@ -67,7 +78,11 @@ wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options 
     if (row0 < 0 || row0 >= row1)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "render: rows %d..%d are not a band of a %d-row image", row0, row1, h);
-    return render_run(scene, w, h, spp, integ, opt->time, row0, row1, progress, user, out, stats);
+    s = render_run(scene, w, h, spp, integ, opt->time, row0, row1, progress, user, out,
+                   stats ? &st : NULL);
+    if (stats)
+        struct_size_write(ctx, "wisp_render_stats", stats, &st, sizeof st, sizeof st);
+    return s;
 }
 
 wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_options *opt,

@@ -18,6 +18,7 @@
  * is the one K of N gives, the size is exactly header + data and the data
  * hash matches: a truncated or damaged brick never merges. */
 #define _POSIX_C_SOURCE 200809L
+#include "brick.h"
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -33,8 +34,8 @@
 #define BRICK_HEADER 224u
 static const char brick_magic[8] = {'W', 'I', 'S', 'P', 'B', 'R', 'K', '1'};
 
-wisp_status wisp_brick_range(wisp_context *ctx, size_t nz, int index, int count, size_t *z0,
-                             size_t *z1)
+wisp_status brick_range(wisp_context *ctx, size_t nz, int index, int count, size_t *z0,
+                        size_t *z1)
 {
     if (!z0 || !z1)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "brick range: z0 or z1 is NULL");
@@ -120,7 +121,7 @@ static wisp_status check_info(wisp_context *ctx, const char *what, const wisp_br
         return wisp_fail(ctx, WISP_STATUS_PARSE,
                          "%s: brick %d of %d is not a brick of a grid with %zu z layers", what,
                          b->index, b->count, b->dims[2]);
-    wisp_brick_range(ctx, b->dims[2], b->index, b->count, &z0, &z1);
+    brick_range(ctx, b->dims[2], b->index, b->count, &z0, &z1);
     if (b->z0 != z0 || b->z1 != z1)
         return wisp_fail(ctx, WISP_STATUS_PARSE,
                          "%s: brick %d of %d holds z layers %zu..%zu, but that brick is layers "
@@ -147,14 +148,14 @@ static size_t slab_voxels(const wisp_brick_info *b)
     return n;
 }
 
-wisp_status wisp_brick_write(wisp_context *ctx, const char *path, const wisp_brick_info *info,
-                             const float *data)
+wisp_status brick_write(wisp_context *ctx, const char *path, const wisp_brick_info *info,
+                        const float *data)
 {
     if (!path || !*path || !info || !data)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "write brick: path, info or data is missing");
     wisp_status s = check_info(ctx, path, info);
     if (s != WISP_STATUS_OK)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "write brick: %s", wisp_context_last_error(ctx));
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "write brick: %s", context_error(ctx));
     size_t n = slab_voxels(info);
     if (n == 0)
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "write brick %s: the slab is too large", path);
@@ -211,8 +212,8 @@ wisp_status wisp_brick_write(wisp_context *ctx, const char *path, const wisp_bri
     return atomic_file_commit(ctx, &f);
 }
 
-wisp_status wisp_brick_read(wisp_context *ctx, const char *path, wisp_brick_info *info,
-                            wisp_grid **slab)
+wisp_status brick_read(wisp_context *ctx, const char *path, wisp_brick_info *info,
+                       wisp_grid **slab)
 {
     if (!info)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "read brick: info is NULL");
@@ -298,11 +299,11 @@ wisp_status wisp_brick_read(wisp_context *ctx, const char *path, wisp_brick_info
     free(buf);
     fclose(fp);
     if (!ok) {
-        wisp_grid_destroy(g);
+        grid_destroy(g);
         return wisp_fail(ctx, WISP_STATUS_IO, "%s: cannot read the brick's data", path);
     }
     if (hash != get_u64(h + 216)) {
-        wisp_grid_destroy(g);
+        grid_destroy(g);
         return wisp_fail(ctx, WISP_STATUS_PARSE,
                          "%s: the brick's data does not match its checksum (damaged file)", path);
     }
@@ -313,7 +314,7 @@ wisp_status wisp_brick_read(wisp_context *ctx, const char *path, wisp_brick_info
             break;
         }
     if (bad < n) {
-        wisp_grid_destroy(g);
+        grid_destroy(g);
         return wisp_fail(ctx, WISP_STATUS_PARSE, "%s: voxel %zu holds a density below 0 or not finite",
                          path, bad);
     }
@@ -325,7 +326,7 @@ wisp_status wisp_brick_read(wisp_context *ctx, const char *path, wisp_brick_info
     if (slab)
         *slab = g;
     else
-        wisp_grid_destroy(g);
+        grid_destroy(g);
     return WISP_STATUS_OK;
 }
 
@@ -347,8 +348,8 @@ static const char *foreign_field(const wisp_brick_info *r, const wisp_brick_info
     return NULL;
 }
 
-wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t count,
-                             wisp_brick_info *info, wisp_grid **out)
+wisp_status brick_merge(wisp_context *ctx, const char *const *paths, size_t count,
+                        wisp_brick_info *info, wisp_grid **out)
 {
     if (!out)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "merge bricks: out is NULL");
@@ -358,7 +359,7 @@ wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t
     wisp_brick_info first, b;
     wisp_grid *slab = NULL, *g = NULL;
     const char **seen = NULL;
-    wisp_status s = wisp_brick_read(ctx, paths[0], &first, NULL);
+    wisp_status s = brick_read(ctx, paths[0], &first, NULL);
     if (s != WISP_STATUS_OK)
         return s;
     seen = calloc((size_t)first.count, sizeof *seen);
@@ -369,7 +370,7 @@ wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t
         goto fail;
     const size_t layer = first.dims[0] * first.dims[1];
     for (size_t i = 0; i < count; i++) {
-        s = wisp_brick_read(ctx, paths[i], &b, &slab);
+        s = brick_read(ctx, paths[i], &b, &slab);
         if (s != WISP_STATUS_OK)
             goto fail;
         const char *why = foreign_field(&first, &b);
@@ -385,7 +386,7 @@ wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t
         }
         seen[b.index - 1] = paths[i];
         memcpy(g->data + b.z0 * layer, slab->data, (b.z1 - b.z0) * layer * sizeof(float));
-        wisp_grid_destroy(slab);
+        grid_destroy(slab);
         slab = NULL;
     }
     for (int k = 0; k < first.count; k++)
@@ -405,8 +406,8 @@ wisp_status wisp_brick_merge(wisp_context *ctx, const char *const *paths, size_t
     *out = g;
     return WISP_STATUS_OK;
 fail:
-    wisp_grid_destroy(slab);
-    wisp_grid_destroy(g);
+    grid_destroy(slab);
+    grid_destroy(g);
     free(seen);
     return s;
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "context.h"
+#include "df3.h"
 #include "grid.h"
 #include "march_msgrid.h"
 #include "march_path.h"
@@ -87,10 +88,10 @@ wisp_status pov_msgrid_stage(wisp_context *ctx, const march_msgrid *g, const cha
         if (!out->part[c])
             return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "export: out of memory");
         wisp_grid *grid = NULL;
-        wisp_status st = wisp_grid_create(ctx, (size_t)g->n[0], (size_t)g->n[1], (size_t)g->n[2], &grid);
+        wisp_status st = grid_alloc(ctx, (size_t)g->n[0], (size_t)g->n[1], (size_t)g->n[2], "export", &grid);
         if (st)
             return st;
-        float *d = wisp_grid_data(grid), mx = 0.0f;
+        float *d = grid ? grid->data : NULL, mx = 0.0f;
         for (size_t q = 0; q < count; q++) {
             float v = c == 0 ? g->node[q].x : c == 1 ? g->node[q].y : g->node[q].z;
             d[q] = v > 0.0f ? v : 0.0f;
@@ -98,11 +99,11 @@ wisp_status pov_msgrid_stage(wisp_context *ctx, const march_msgrid *g, const cha
         }
         out->scale[c] = mx > 0.0f ? (double)mx : 1.0;
         wisp_df3_options o;
-        wisp_df3_options_default(&o);
+        df3_options_default(&o);
         o.bits = bits;
         o.scale = out->scale[c];
-        st = wisp_grid_write_df3(grid, out->part[c], &o);
-        wisp_grid_destroy(grid);
+        st = df3_write(grid, out->part[c], &o);
+        grid_destroy(grid);
         if (st)
             return st;
         out->staged[c] = 1;

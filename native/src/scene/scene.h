@@ -151,12 +151,15 @@ struct wisp_scene {
     scene_volume *volumes;
     size_t volume_count;
     march_settings march;
+    int building;      /* made by scene_build_create and not yet committed */
     char *source_path; /* the file it came from, or NULL */
     char *base_dir;    /* folder for relative files, or NULL */
 };
 
 /* Defaults of every field (docs/scene-format.md): a scene with no volumes. */
 void scene_init_defaults(wisp_scene *s);
+/* Frees a scene and the volumes it owns; NULL is a no-op (wisp_scene_destroy). */
+void scene_destroy(wisp_scene *scene);
 void scene_optics_default(scene_optics *o);
 void scene_material_default(scene_material *m);
 
