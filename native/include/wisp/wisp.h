@@ -306,6 +306,27 @@ WISP_API void wisp_volume_get_bounds(const wisp_volume *volume, double min[3], d
  * primitives uses one ellipsoid in the lower middle of its bounds. */
 WISP_API wisp_status wisp_volume_add_primitive(wisp_volume *volume, const wisp_primitive *prim);
 WISP_API size_t wisp_volume_primitive_count(const wisp_volume *volume);
+/* Cloud types (docs/models.md, "Generated cloud types"): a type, a seed
+ * and a size (w, d, h) in metres give a deterministic list of primitives
+ * standing on the base plane z = center[2], centred on center[0..1].  The
+ * primitives reach below the base; the cloud model's "base" cut at that
+ * plane makes the bottom flat.  info: the type's name (the scene file's
+ * "generate" value), help, default size and billow size (a fraction of h:
+ * the noise scale a scene renders it with).  generate writes at most cap
+ * primitives into out (NULL with cap 0 asks for the count) and the full
+ * count into *count; INVALID_ARGUMENT for an unknown type or a size that
+ * is not finite and > 0.  No context: the table is static. */
+typedef struct wisp_cloud_type_info {
+    const char *name;
+    const char *help;
+    double default_size[3];
+    double billow;
+} wisp_cloud_type_info;
+WISP_API size_t wisp_cloud_type_count(void);
+WISP_API wisp_status wisp_cloud_type_get_info(size_t index, wisp_cloud_type_info *out);
+WISP_API wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double size[3],
+                                         const double center[3], wisp_primitive *out, size_t cap,
+                                         size_t *count);
 /* Grid model: copies an nx x ny x nz grid (x fastest) mapped onto the bounds.
  * Values must be finite and >= 0 (the message names the first bad index);
  * a zero dimension gives density 0 everywhere, as POV-Ray.  Sampling follows

@@ -12,6 +12,7 @@ static const density_model *const models[] = {
     &density_gas_model,
     &density_cloud_model,
     &density_grid_model,
+    &density_cloud_layer_model,
 };
 
 size_t density_model_count(void) { return sizeof models / sizeof models[0]; }

@@ -40,6 +40,7 @@ extern const density_model density_uniform_model;
 extern const density_model density_gas_model;
 extern const density_model density_cloud_model;
 extern const density_model density_grid_model;
+extern const density_model density_cloud_layer_model;
 
 /* All models, in the order wisp_model_name() lists them. */
 const density_model *density_model_at(size_t i);

@@ -22,6 +22,7 @@
 #include "context.h"
 #include "json_read.h"
 #include "scene.h"
+#include "scene_generate.h"
 #include "scene_json.h"
 #include "view.h"
 
@@ -912,16 +913,21 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     /* The cloud's implicit macro shape. */
     const cJSON *jsh = jr_get(jv, "shape");
     aabb extent = {v3(INFINITY, INFINITY, INFINITY), v3(-INFINITY, -INFINITY, -INFINITY)};
-    int have_extent = 0;
+    int have_extent = 0, generated = 0;
+    double gen_base = 0;
     if (jsh) {
         jr_path_key(p, path, "shape");
         if (!is_cloud)
             return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
                          "only the cloud model has a macro shape (this volume's model is %s)", model);
-        if ((st = jr_need_array(r, jsh, p, "primitives {\"type\": \"sphere\"|\"ellipsoid\"|\"box\"|\"blob\", ...}")))
+        if (cJSON_IsObject(jsh)) {
+            if ((st = scene_read_generated_shape(r, jsh, p, sv->volume, jr_get(jv, "params"), &extent, &gen_base)))
+                return st;
+            have_extent = generated = 1;
+        } else if ((st = jr_need_array(r, jsh, p, "primitives {\"type\": \"sphere\"|\"ellipsoid\"|\"box\"|\"blob\", ...}, or {\"generate\": TYPE, ...}")))
             return st;
         size_t i = 0;
-        for (const cJSON *c = jsh->child; c; c = c->next, i++) {
+        for (const cJSON *c = generated ? NULL : jsh->child; c; c = c->next, i++) {
             char q[JR_PATH_MAX];
             jr_path_index(q, p, i);
             wisp_primitive prim;
@@ -1024,6 +1030,8 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     jr_path_key(p, path, "bounds");
     if ((st = wisp_volume_set_bounds(sv->volume, mn, mx, bshape)))
         return lib_fail(r, st, p);
+    if (generated && (st = scene_generate_set_base(r, path, sv->volume, jr_get(jv, "params"), gen_base)))
+        return st;
 
     scene_optics_default(&sv->optics);
     sv->self_shadow = 1;

@@ -1,0 +1,37 @@
+/* api_cloud_types.c: the API boundary for the cloud-shape generator
+ * (wisp.h, "Cloud types"): checks the type name and the size, then hands
+ * them to cloud_types.c. */
+#include <math.h>
+#include <stddef.h>
+
+#include "cloud_types.h"
+#include "wisp/wisp.h"
+
+size_t wisp_cloud_type_count(void) { return cloud_type_count(); }
+
+wisp_status wisp_cloud_type_get_info(size_t index, wisp_cloud_type_info *out)
+{
+    const cloud_type_desc *d = cloud_type_at(index);
+    if (!d || !out)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    out->name = d->name;
+    out->help = d->help;
+    for (int a = 0; a < 3; a++)
+        out->default_size[a] = d->default_size[a];
+    out->billow = d->billow;
+    return WISP_STATUS_OK;
+}
+
+wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double size[3],
+                                         const double center[3], wisp_primitive *out, size_t cap,
+                                         size_t *count)
+{
+    int t = cloud_type_find(type);
+    if (t < 0 || !size || !count || (!out && cap > 0))
+        return WISP_STATUS_INVALID_ARGUMENT;
+    for (int a = 0; a < 3; a++)
+        if (!(size[a] > 0.0) || !isfinite(size[a]) || (center && !isfinite(center[a])))
+            return WISP_STATUS_INVALID_ARGUMENT;
+    cloud_type_generate((size_t)t, seed, size, center, out, cap, count);
+    return WISP_STATUS_OK;
+}
