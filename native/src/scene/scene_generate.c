@@ -88,7 +88,8 @@ wisp_status scene_read_generated_shape(const json_reader *r, const cJSON *jsh, c
     if (st)
         return jr_fail(r, st, path, "%s", wisp_status_string(st));
     const double b = info.billow * size[2];
-    if ((st = set_default(v, jparams, "frequency", 2.0 / b)) ||
+    if ((st = set_default(v, jparams, "seed", seed)) ||
+        (st = set_default(v, jparams, "frequency", 2.0 / b)) ||
         (st = set_default(v, jparams, "displacement", 0.3 * b)) ||
         (st = set_default(v, jparams, "density", 30.0 / b)))
         return jr_fail(r, st, path, "the billow size %g m of this size is outside the cloud's parameter ranges", b);

@@ -14,7 +14,8 @@
 /* Reads the object jsh at path, adds the primitives to v and grows *extent
  * by them (clipped below at the base plane, where the density is cut).
  * Parameters the volume's "params" (jparams, may be NULL) does not name are
- * set from the type's billow size b = billow h: frequency 2 / b,
+ * set: the noise "seed" to the shape's seed, and from the type's billow
+ * size b = billow h: frequency 2 / b,
  * displacement 0.3 b, density 30 / b (an optical depth of about 30 per billow).
  * *base_z gets the base plane, for the "base" cut once the bounds are
  * known (scene_generate_set_base). */

@@ -6,7 +6,7 @@
  *
  * Layouts (W = w/2, D = d/2 half widths, H = h; the base plane is z = 0):
  * - cumulus (humilis, mediocris, congestus): a base slab (an ellipsoid
- *   centred at 0.15 H, reaching 0.3 H below the base) under 3-6 towers at
+ *   centred on the base plane, 0.3-0.6 H high) under 3-6 towers at
  *   random points of the inner disc; each tower is a stack of puffs from
  *   the base to its own top (the first tower reaches H, the others a random
  *   fraction), narrowing upwards; small bubbles on the towers' upper sides
@@ -37,11 +37,11 @@ static const cloud_type_desc types[CT_COUNT] = {
     [CT_CONGESTUS] = {"cumulus_congestus", "towering cumulus, taller than wide",
                       {2500.0, 2500.0, 3500.0}, 0.15},
     [CT_STRATOCUMULUS] = {"stratocumulus", "a low sheet of parallel rolls with gaps between them",
-                          {4000.0, 4000.0, 400.0}, 0.8},
+                          {4000.0, 4000.0, 400.0}, 0.5},
     [CT_ALTOCUMULUS] = {"altocumulus", "a field of small cells in a thin layer",
-                        {3000.0, 3000.0, 250.0}, 0.9},
+                        {3000.0, 3000.0, 250.0}, 0.5},
     [CT_CUMULONIMBUS] = {"cumulonimbus", "a thunderstorm tower with a flat anvil spreading downwind",
-                         {8000.0, 8000.0, 9000.0}, 0.05},
+                         {12000.0, 12000.0, 10000.0}, 0.05},
 };
 
 size_t cloud_type_count(void) { return CT_COUNT; }
@@ -105,12 +105,17 @@ typedef struct cumulus_kind {
     double top_min;   /* secondary towers reach [top_min, 1) of H */
     double taper;     /* the radius shrinks by this fraction from base to top */
     double slab;      /* base slab half widths, fraction of (W, D) */
+    double slab_z;    /* base slab half height, fraction of H */
 } cumulus_kind;
 
 static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, double H)
 {
     const double R = W < D ? W : D;
-    add_ellipsoid(g, 0.0, 0.0, 0.15 * H, k->slab * W, k->slab * D, 0.45 * H);
+    /* The slab straddles the base so that noise displacing the lookup by
+     * up to ~0.6 billow does not reach its underside. */
+    const double sx = urange(g, -0.08, 0.08) * W, sy = urange(g, -0.08, 0.08) * D;
+    add_ellipsoid(g, sx, sy, 0.0, k->slab * W * urange(g, 0.8, 1.0), k->slab * D * urange(g, 0.8, 1.0),
+                  k->slab_z * H * urange(g, 0.85, 1.1));
     int nt = k->towers_min + (int)(u01(g) * (double)(k->towers_max - k->towers_min + 1));
     if (nt > k->towers_max)
         nt = k->towers_max;
@@ -118,8 +123,8 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
         double fx, fy;
         disc(g, &fx, &fy);
         if (t == 0) { /* the main tower stands near the middle */
-            fx *= 0.4;
-            fy *= 0.4;
+            fx *= 0.6;
+            fy *= 0.6;
         }
         const double tx = fx * k->spread * W, ty = fy * k->spread * D;
         const double top = t == 0 ? H : H * urange(g, k->top_min, 1.0);
@@ -131,7 +136,7 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
             double f = z / H;
             double r = r0 * (1.0 - k->taper * f);
             double rz = r < 0.45 * top ? r : 0.45 * top;
-            double cz = z + 0.6 * rz;
+            double cz = j == 0 ? 0.0 : z + 0.6 * rz; /* the lowest puff straddles the base */
             if (cz + rz > top)
                 cz = top - rz;
             double jx = urange(g, -0.12, 0.12) * r, jy = urange(g, -0.12, 0.12) * r;
@@ -154,7 +159,7 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
 
 static void gen_cumulonimbus(gen *g, double W, double D, double H)
 {
-    static const cumulus_kind tower = {3, 5, 0.25, 0.38, 0.8, 0.1, 0.45};
+    static const cumulus_kind tower = {3, 5, 0.25, 0.38, 0.8, 0.1, 0.7, 0.3};
     gen_cumulus(g, &tower, W, D, 0.84 * H);
     int na = 5 + (int)(u01(g) * 4.0);
     if (na > 8)
@@ -217,8 +222,8 @@ static void gen_stratocumulus(gen *g, double W, double D, double H)
             if (ex * ex + ey * ey > 0.85 || keep < 0.2)
                 continue;
             double r = 0.8 * H * urange(g, 0.8, 1.15);
-            double rz = 0.6 * H * urange(g, 0.85, 1.1);
-            double cz = 0.35 * H;
+            double rz = 0.75 * H * urange(g, 0.9, 1.1);
+            double cz = 0.15 * H;
             if (cz + rz > H)
                 cz = H - rz;
             add_ellipsoid(g, x, y, cz, r, r, rz);
@@ -238,8 +243,8 @@ static void gen_altocumulus(gen *g, double W, double D, double H)
             if (ex * ex + ey * ey > 0.85 || keep < 0.15)
                 continue;
             double rx = s * urange(g, 0.35, 0.5), ry = s * urange(g, 0.35, 0.5);
-            double rz = 0.6 * H * urange(g, 0.8, 1.1);
-            double cz = 0.4 * H;
+            double rz = 0.75 * H * urange(g, 0.9, 1.1);
+            double cz = 0.15 * H;
             if (cz + rz > H)
                 cz = H - rz;
             add_ellipsoid(g, cx, cy, cz, rx, ry, rz);
@@ -249,9 +254,9 @@ static void gen_altocumulus(gen *g, double W, double D, double H)
 void cloud_type_generate(size_t type, uint32_t seed, const double size[3], const double center[3],
                          wisp_primitive *out, size_t cap, size_t *count)
 {
-    static const cumulus_kind humilis = {3, 5, 0.5, 0.4, 0.55, 0.2, 0.8};
-    static const cumulus_kind mediocris = {3, 5, 0.45, 0.38, 0.5, 0.3, 0.75};
-    static const cumulus_kind congestus = {4, 6, 0.4, 0.5, 0.45, 0.3, 0.7};
+    static const cumulus_kind humilis = {3, 6, 0.55, 0.4, 0.5, 0.2, 0.95, 0.45};
+    static const cumulus_kind mediocris = {2, 6, 0.5, 0.38, 0.45, 0.3, 0.95, 0.4};
+    static const cumulus_kind congestus = {4, 6, 0.4, 0.5, 0.45, 0.3, 0.95, 0.3};
     gen g;
     g.r = rng_stream_at((uint32_t)type, 0x636c6f75u, 0u, 0x7479706bu, seed);
     g.out = out;
