@@ -331,7 +331,10 @@ WISP_API wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const 
  * Values must be finite and >= 0 (the message names the first bad index);
  * a zero dimension gives density 0 everywhere, as POV-Ray.  Sampling follows
  * POV-Ray 3.7's density_file exactly (parameter interpolate: 0 nearest, 1
- * trilinear with the last cell wrapping to the first; docs/models.md). */
+ * trilinear with the last cell wrapping to the first; docs/models.md).
+ * Model "cloud_layer" takes an nx x ny x 1 grid as its weather map
+ * (coverage values, row 0 at the bounds' min y) in place of the procedural
+ * one. */
 WISP_API wisp_status wisp_volume_set_grid(wisp_volume *volume, size_t nx, size_t ny, size_t nz,
                                           const float *data);
 /* Grid model: loads a df3 file, values integer / (2^bits - 1) as POV-Ray

@@ -273,10 +273,10 @@ static void adopt_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz, float *d
 
 static wisp_status check_grid_model(const wisp_volume *v, const char *what)
 {
-    if (v->model != &density_grid_model)
+    if (v->model != &density_grid_model && v->model != &density_cloud_layer_model)
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: model '%s' takes no grid data (only 'grid' does)", what,
-                         v->model->name);
+                         "%s: model '%s' takes no grid data (only 'grid' does, and "
+                         "'cloud_layer' its weather map)", what, v->model->name);
     return WISP_STATUS_OK;
 }
 

@@ -187,6 +187,11 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
                  (double)top, (double)base);
         return WISP_STATUS_INVALID_ARGUMENT;
     }
+    if (v->grid && v->grid_dims[2] != 1) {
+        snprintf(err, errlen, "the weather map is %zu x %zu x %zu; a weather map is 2D (nz = 1)",
+                 v->grid_dims[0], v->grid_dims[1], v->grid_dims[2]);
+        return WISP_STATUS_INVALID_ARGUMENT;
+    }
     layer_state *s = calloc(1, sizeof *s);
     if (!s) {
         snprintf(err, errlen, "out of memory for the cloud layer's noise tables");

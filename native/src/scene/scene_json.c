@@ -24,6 +24,7 @@
 #include "scene.h"
 #include "scene_generate.h"
 #include "scene_json.h"
+#include "scene_layer.h"
 #include "view.h"
 
 #define IMAGE_MAX 16384
@@ -834,7 +835,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
 {
     static const char *const keys[] = {"name",  "model", "bounds",      "params", "shape",
                                        "file",  "grid",  "level_set_to_fog", "optics",
-                                       "self_shadow", "shadow"};
+                                       "self_shadow", "shadow", "weather_map"};
     static const char *const bkeys[] = {"min", "max", "shape"};
     static const char *const bshapes[] = {"box", "sphere"};
     static const char *const shadows[] = {"density", "bounds", "none"};
@@ -1005,6 +1006,14 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         }
     }
     const cJSON *jb = jr_get(jv, "bounds");
+    if (!strcmp(model, "cloud_layer")) {
+        if ((st = scene_read_layer(r, jv, path, sv->volume, jb != NULL, mn, mx)))
+            return st;
+    } else if (jr_get(jv, "weather_map")) {
+        jr_path_key(p, path, "weather_map");
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
+                       "only the cloud_layer model reads a weather map (this volume's model is %s)", model);
+    }
     if (jb) {
         jr_path_key(p, path, "bounds");
         int sh = 0;
