@@ -10,6 +10,7 @@
 enum { CLI_OK = 0, CLI_FAIL = 1, CLI_USAGE = 2, CLI_INTERRUPTED = 130 };
 
 int cmd_params(int argc, char **argv);
+int cmd_shapes(int argc, char **argv);
 int cmd_bake(int argc, char **argv);
 int cmd_info(int argc, char **argv);
 int cmd_render(int argc, char **argv);

@@ -14,6 +14,7 @@ static const struct verb {
     {"export-pov", cmd_export_pov, "export a scene to POV-Ray (.pov + .df3)"},
     {"import", cmd_import, "make a scene around a df3 or vdb grid"},
     {"params", cmd_params, "print the density models' parameter tables"},
+    {"shapes", cmd_shapes, "list the cloud types, or print one's generated primitives"},
     {"info", cmd_info, "describe a df3 or vdb file"},
     {"compare", cmd_compare, "compare two images (error metrics, diff image)"},
 };

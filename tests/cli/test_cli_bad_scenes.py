@@ -50,6 +50,15 @@ EXPECT = {
     "sun_angle.json": "lights[0].angle: 200 must be less than 180",
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
+    "gen_unknown_type.json": 'volumes[0].shape.generate: unknown value "cumulus_tallus"',
+    "gen_size_zero.json": "volumes[0].shape.size[1]: 0 must be greater than 0",
+    "gen_seed_negative.json": "volumes[0].shape.seed: -3 is below the minimum 0",
+    "layer_coverage.json": "volumes[0].params.coverage: 1.5 is above the maximum 1",
+    "layer_base_top.json": "volumes[0].params.top: top 2000 m is not above base 3000 m",
+    "layer_map_missing.json": 'volumes[0].weather_map: cannot open the weather map "does-not-exist.png"',
+    "layer_map_colour.json": 'volumes[0].weather_map: the weather map "colour_map.png" is not greyscale',
+    "layer_map_not_png.json": 'volumes[0].weather_map: the weather map "not_a_png.png" is not a readable PNG',
+    "layer_map_wrong_model.json": "volumes[0].weather_map: only the cloud_layer model reads a weather map",
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.
@@ -62,9 +71,10 @@ def test_every_bad_file_is_listed():
 
 
 def copy_bad(tmp_path, name):
-    # Work on a copy so that messages name a path we know; grid files beside it.
+    # Work on a copy so that messages name a path we know; grid files and
+    # weather maps beside it.
     for f in os.listdir(BAD_DIR):
-        if f == name or f.endswith(".df3"):
+        if f == name or f.endswith(".df3") or f.endswith(".png"):
             shutil.copy(os.path.join(BAD_DIR, f), tmp_path / f)
     return tmp_path / name
 
@@ -88,7 +98,7 @@ def test_bad_scene_bake_writes_nothing(tmp_path, name):
 # The same files, through the renderer: an existing output stays as it was.
 RENDER = ["camera_along_up.json", "zero_image.json", "fov_0.json", "fov_180.json",
           "negative_color.json", "negative_scattering.json", "unknown_light.json", "nan.json",
-          "missing_df3.json", "unknown_key.json"]
+          "missing_df3.json", "unknown_key.json", "layer_map_colour.json", "layer_base_top.json"]
 
 
 @pytest.mark.parametrize("name", RENDER)

@@ -256,3 +256,17 @@ def test_failed_bake_writes_no_side_file(tmp_path, uniform):
     bad.write_text('{"volumes": [{"model": "uniform", "params": {"density": -1}}]}')
     assert run("bake", bad, "--res", "2", "-o", tmp_path / "b.df3").returncode == 2
     assert not (tmp_path / "b.df3").exists() and not (tmp_path / "b.df3.json").exists()
+
+
+def test_layer_bake_larger_than_memory_is_bad_input(tmp_path):
+    # A 10 km cloud layer at 2 m voxels, 5000 x 5000 x 1250 floats (125 GB):
+    # refused as bad input before any noise is evaluated, no file written;
+    # an existing output stays as it was.
+    scene = write_scene(tmp_path / "layer.json",
+                        {"volumes": [{"model": "cloud_layer", "params": {"coverage": 0.3}}]})
+    out = tmp_path / "sky.df3"
+    out.write_bytes(b"precious")
+    r = run("bake", scene, "--res", "5000,5000,1250", "-o", out, env={"WISP_MAX_ALLOC": str(256 << 20)})
+    assert r.returncode == 2 and "--res" in r.stderr, r.stderr
+    assert out.read_bytes() == b"precious"
+    assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]
