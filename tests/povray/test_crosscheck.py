@@ -31,6 +31,7 @@ CASES = {
     "gas_cloud": "procedural",
     "shadow_plane": "procedural",
     "point_fade": "procedural",
+    "cloud_layer": "procedural",
     # the Gardner sky goes to POV-Ray as a 2048x1024 image map (per-pixel lookup)
     "sky_cloud": "sky",
     "spiral_df3": "grid",

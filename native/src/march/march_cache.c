@@ -28,7 +28,8 @@ static int grid_cacheable(const wisp_volume *v)
 
 int march_cache_wanted(const wisp_volume *v)
 {
-    if (v->model == &density_gas_model || v->model == &density_cloud_model)
+    if (v->model == &density_gas_model || v->model == &density_cloud_model ||
+        v->model == &density_cloud_layer_model)
         return 1;
     return v->model == &density_grid_model && grid_cacheable(v);
 }
