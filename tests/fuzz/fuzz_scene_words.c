@@ -1,8 +1,9 @@
 /* fuzz_scene_words.c: prints, one a line, every model name and every model
  * parameter name of the library's own tables (wisp_model_name,
  * wisp_model_param_info), and every phase kind and phase parameter
- * (wisp_phase_get_info, wisp_phase_param_info): the words of a scene's
- * "model", "params" and "phase" that gen_scene_dict.py adds to the reader's
+ * (wisp_phase_get_info, wisp_phase_param_info), and every cloud type
+ * (wisp_cloud_type_get_info): the words of a scene's "model", "params",
+ * "phase" and "shape.generate" that gen_scene_dict.py adds to the reader's
  * key tables to make scene.dict. */
 #include <stdio.h>
 
@@ -34,6 +35,12 @@ int main(void)
                 return 1;
             printf("%s\n", info.name);
         }
+    }
+    for (size_t k = 0; k < wisp_cloud_type_count(); k++) {
+        wisp_cloud_type_info t;
+        if (wisp_cloud_type_get_info(k, &t) != WISP_STATUS_OK)
+            return 1;
+        printf("%s\n", t.name);
     }
     return 0;
 }

@@ -9,7 +9,7 @@ and word the format knows and no others.
 
 The words are:
   - every string in a `static const char *const NAME[] = {...};` table of
-    native/src/scene/scene_json.c (the allowed keys of each object and the values
+    native/src/scene/scene_json.c and its sibling readers scene_*.c (the allowed keys of each object and the values
     of each enumeration: jr_check_object and jr_enum read those tables);
   - every string that scene_json.c compares a key or value with by strcmp
     ("comment", "auto", "off");
@@ -21,6 +21,7 @@ The words are:
 diff) when they differ: a key added to the reader without regenerating the
 dictionary fails the test fuzz.dict."""
 import difflib
+import os
 import re
 import subprocess
 import sys
@@ -37,7 +38,12 @@ STRCMP = re.compile(r'\bstrcmp\s*\(\s*[\w>.\[\]-]+\s*,\s*"([^"]*)"\s*\)')
 
 
 def source_words(path):
-    text = open(path, encoding="utf-8").read()
+    # scene_json.c and the readers it hands parts of a volume to
+    # (scene_generate.c, scene_layer.c) beside it
+    folder = os.path.dirname(path)
+    parts = [path] + sorted(os.path.join(folder, f) for f in os.listdir(folder or ".")
+                            if re.fullmatch(r"scene_\w+\.c", f) and f != os.path.basename(path))
+    text = "\n".join(open(p, encoding="utf-8").read() for p in parts)
     text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)  # comments may quote words
     words = set()
     for body in TABLE.findall(text):

@@ -1,7 +1,8 @@
 /* test_cloud_layer.c: the cloud_layer model.  The covered fraction of the
  * area (columns holding any density, on a 96 x 96 grid of columns sampled
  * at 48 heights) is within 0.05 of `coverage` at 0.2, 0.5 and 0.8 for two
- * seeds; a bake is the same bits for 1 and 2 threads; the seed changes the
+ * seeds; a bake is the same bits for 1 and 2 threads, baking or committing
+ * (the maps are made in parallel at commit); the seed changes the
  * layer; max_density is 0 only where every sampled point reads 0 (the
  * bound empty-space skipping relies on), and it finds empty boxes in the
  * gaps (skipping sees them); base >= top is refused at commit. */
@@ -63,6 +64,11 @@ static void test_coverage(void)
 
 static void test_threads_and_seed(void)
 {
+    /* the maps are made with the context's threads at commit: commit
+     * under 1 and 2 threads, bake under the other count */
+    CHECK_OK(ctx, wisp_context_set_threads(ctx, 2));
+    wisp_volume *v2 = layer(0.5, 3, 10);
+    CHECK_OK(ctx, wisp_context_set_threads(ctx, 1));
     wisp_volume *v = layer(0.5, 3, 10), *w = layer(0.5, 4, 10);
     const size_t n = 48, voxels = n * n * 24;
     wisp_grid *g[3] = {NULL, NULL, NULL};
@@ -71,6 +77,13 @@ static void test_threads_and_seed(void)
         CHECK_OK(ctx, wisp_bake(v, n, n, 24, 30.0, NULL, NULL, &g[t]));
     }
     CHECK_OK(ctx, wisp_bake(w, n, n, 24, 30.0, NULL, NULL, &g[2]));
+    wisp_grid *g2 = NULL;
+    CHECK_OK(ctx, wisp_context_set_threads(ctx, 1));
+    CHECK_OK(ctx, wisp_bake(v2, n, n, 24, 30.0, NULL, NULL, &g2));
+    if (g[1] && g2)
+        CHECK(memcmp(wisp_grid_data_const(g2), wisp_grid_data_const(g[1]), voxels * sizeof(float)) == 0);
+    wisp_grid_destroy(g2);
+    wisp_volume_destroy(v2);
     if (g[0] && g[1] && g[2]) {
         const float *a = wisp_grid_data_const(g[0]), *b = wisp_grid_data_const(g[2]);
         CHECK(memcmp(a, wisp_grid_data_const(g[1]), voxels * sizeof(float)) == 0);

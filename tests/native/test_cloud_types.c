@@ -41,7 +41,7 @@ static const want wants[] = {
     {"cumulus_congestus", 0.5, 1.1, 0.2, 0.5, 0.0, 0.5},
     {"stratocumulus", 6.0, 40.0, 0.2, 0.6, 0.0, 0.8},
     {"altocumulus", 6.0, 40.0, 0.2, 0.6, 0.0, 0.8},
-    {"cumulonimbus", 0.7, 1.6, 0.45, 0.8, 0.5, 1.0},
+    {"cumulonimbus", 0.7, 1.6, 0.4, 0.8, 0.5, 1.0},
 };
 
 typedef struct baked {

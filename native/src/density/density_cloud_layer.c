@@ -54,6 +54,7 @@
 #include <string.h>
 
 #include "density.h"
+#include "context.h"
 #include "density_util.h"
 
 enum {
@@ -104,7 +105,7 @@ static const wisp_param_info layer_params[LP_COUNT] = {
     [LP_WIND_Y] = {"wind_y", WISP_PARAM_FLOAT, 0.0, -1e3, 1e3, "m/s", "y velocity of the drift"},
     [LP_EVOLVE] = {"evolve", WISP_PARAM_FLOAT, 0.002, -1e3, 1e3, "1/s",
                    "rate at which the clouds change shape, in noise periods per second"},
-    [LP_MAP_RESOLUTION] = {"map_resolution", WISP_PARAM_INT, 512.0, 16.0, 4096.0, "",
+    [LP_MAP_RESOLUTION] = {"map_resolution", WISP_PARAM_INT, 256.0, 16.0, 2048.0, "",
                            "texels across the procedural weather and type maps"},
 };
 
@@ -158,9 +159,11 @@ static int cmp_float(const void *a, const void *b)
  * zero-mean Perlin plus half the centred inverted Worley (Perlin-Worley),
  * into map (n x n), blended from four shifted copies. */
 static void make_tileable(const noise_tables *t, float cells_x, float cells_y, float z, int nx,
-                          int ny, float *map)
+                          int ny, float *map, int threads)
 {
     const float A = density_octave_amplitude(4.0f, 0.5f);
+    /* every texel on its own: the same map for any thread count */
+#pragma omp parallel for num_threads(threads) schedule(static)
     for (int j = 0; j < ny; j++)
         for (int i = 0; i < nx; i++) {
             float u = ((float)i + 0.5f) / (float)nx, v = ((float)j + 0.5f) / (float)ny;
@@ -229,13 +232,14 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
         return WISP_STATUS_OUT_OF_MEMORY;
     }
     const float ws = density_param(v, LP_WEATHER_SCALE);
+    const int threads = wisp_thread_count(v->ctx);
     if (from_png) {
         s->weather_ro = v->grid;
         s->w0 = 1.0f - cov;
         s->ramp = 0.15f;
     } else {
         make_tileable(&s->noise, fmaxf(1.0f, roundf(size.x / ws)), fmaxf(1.0f, roundf(size.y / ws)),
-                      0.37f, s->nx, s->ny, s->weather);
+                      0.37f, s->nx, s->ny, s->weather, threads);
         memcpy(sorted, s->weather, nt * sizeof(float));
         qsort(sorted, nt, sizeof(float), cmp_float);
         double mean = 0, var = 0;
@@ -262,7 +266,7 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
     }
     if (s->type) {
         make_tileable(&s->noise, fmaxf(1.0f, roundf(0.5f * size.x / ws)),
-                      fmaxf(1.0f, roundf(0.5f * size.y / ws)), 5.71f, s->nx, s->ny, s->type);
+                      fmaxf(1.0f, roundf(0.5f * size.y / ws)), 5.71f, s->nx, s->ny, s->type, threads);
         for (size_t i = 0; i < nt; i++) /* about [0, 1] */
             s->type[i] = 0.5f + 0.5f * s->type[i];
     }

@@ -174,6 +174,10 @@ int march_cache_res(const march_ctx *mc, size_t v)
         return setting;
     if (mc->integrator == WISP_INTEGRATOR_POV37)
         return MARCH_CACHE_POV37_RES;
+    /* A cloud layer spans kilometres: a cache of it would be coarse or
+     * huge, and its own skipping already follows the covered volume. */
+    if (mv->vol->model == &density_cloud_layer_model)
+        return 0;
     /* exact: a voxel per view step along the longest side */
     vec3 size = v3_sub(mv->box.max, mv->box.min);
     float longest = fmaxf(size.x, fmaxf(size.y, size.z));

@@ -16,7 +16,7 @@
  *   0.84 H, and an anvil of 5-8 flat ellipsoids between 0.8 H and H spread
  *   downwind (+x) to the full width.
  * - stratocumulus: parallel rolls along a random horizontal direction,
- *   2.6 H apart, each a chain of puffs of radius 0.8 H with 1 in 5 missing
+ *   2.6 H apart, each a chain of puffs of radius 0.8 H every 0.8 H, 1 in 5 missing
  *   (the gaps), clipped to the footprint ellipse.
  * - altocumulus: a jittered grid of small cells 2.5 H apart, 1 in 7
  *   missing, each an ellipsoid 0.35-0.5 of the spacing across.
@@ -37,11 +37,11 @@ static const cloud_type_desc types[CT_COUNT] = {
     [CT_CONGESTUS] = {"cumulus_congestus", "towering cumulus, taller than wide",
                       {2500.0, 2500.0, 3500.0}, 0.15},
     [CT_STRATOCUMULUS] = {"stratocumulus", "a low sheet of parallel rolls with gaps between them",
-                          {4000.0, 4000.0, 400.0}, 0.5},
+                          {6000.0, 6000.0, 400.0}, 0.5},
     [CT_ALTOCUMULUS] = {"altocumulus", "a field of small cells in a thin layer",
                         {3000.0, 3000.0, 250.0}, 0.5},
     [CT_CUMULONIMBUS] = {"cumulonimbus", "a thunderstorm tower with a flat anvil spreading downwind",
-                         {12000.0, 12000.0, 10000.0}, 0.05},
+                         {12000.0, 12000.0, 10000.0}, 0.1},
 };
 
 size_t cloud_type_count(void) { return CT_COUNT; }
@@ -169,14 +169,10 @@ static void gen_cumulonimbus(gen *g, double W, double D, double H)
         double cz = H * urange(g, 0.86, 0.93);
         if (cz + rz > H)
             cz = H - rz;
-        double cx = W * urange(g, 0.0, 0.4), cy = D * urange(g, -0.3, 0.3);
-        double rx = W * urange(g, 0.5, 0.7), ry = D * urange(g, 0.4, 0.6);
-        if (cx + rx > W)
-            rx = W - cx;
-        if (cx - rx < -W)
-            rx = cx + W;
-        if (rx < 0.2 * W)
-            rx = 0.2 * W;
+        double cx = W * urange(g, 0.05, 0.3), cy = D * urange(g, -0.25, 0.25);
+        double rx = W * urange(g, 0.6, 0.8), ry = D * urange(g, 0.45, 0.65);
+        if (cx + rx > 1.1 * W) /* the anvil may overhang the envelope a little downwind */
+            rx = 1.1 * W - cx;
         add_ellipsoid(g, cx, cy, cz, rx, ry, rz);
     }
     /* the anvil's root: where the tower spreads into it */
@@ -208,7 +204,7 @@ static void gen_stratocumulus(gen *g, double W, double D, double H)
     ax /= len;
     ay /= len;
     const double nx = -ay, ny = ax; /* across the rolls */
-    const double spacing = 2.6 * H, step = 1.0 * H;
+    const double spacing = 2.6 * H, step = 0.8 * H;
     const double L = W > D ? W : D;
     const double phase = u01(g) * spacing;
     for (double o = -L - phase; o <= L; o += spacing * urange(g, 0.9, 1.1)) {
