@@ -28,3 +28,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_bake.c)
   target_link_libraries(bench_bake PRIVATE wisp_static)
   set_target_properties(bench_bake PROPERTIES LINKER_LANGUAGE CXX)
 endif()
+
+add_executable(bench_layer bench_layer.c)
+target_compile_options(bench_layer PRIVATE -Wall -Wextra)
+target_link_libraries(bench_layer PRIVATE wisp_static)
+set_target_properties(bench_layer PROPERTIES LINKER_LANGUAGE CXX)
