@@ -12,7 +12,7 @@
  *   fraction), narrowing upwards; small bubbles on the towers' upper sides
  *   give the cauliflower outline.  The types differ in envelope, tower
  *   width and how tall the secondary towers grow.
- * - cumulonimbus: a tower of towers a third of the width across up to
+ * - cumulonimbus: a tower of towers about 0.4 of the width across up to
  *   0.84 H, and an anvil of 5-8 flat ellipsoids between 0.8 H and H spread
  *   downwind (+x) to the full width.
  * - stratocumulus: parallel rolls along a random horizontal direction,
@@ -137,7 +137,8 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
             double r = r0 * (1.0 - k->taper * f);
             double rz = r < 0.45 * top ? r : 0.45 * top;
             double cz = j == 0 ? 0.0 : z + 0.6 * rz; /* the lowest puff straddles the base */
-            if (cz + rz > top)
+            const int last = cz + rz >= top; /* this puff reaches the tower's top */
+            if (last)
                 cz = top - rz;
             double jx = urange(g, -0.12, 0.12) * r, jy = urange(g, -0.12, 0.12) * r;
             add_ellipsoid(g, tx + jx, ty + jy, cz, r, r * urange(g, 0.85, 1.1), rz);
@@ -152,6 +153,8 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
                     bz = top - br;
                 add_ellipsoid(g, tx + jx + bx * 0.75 * r, ty + jy + by * 0.75 * r, bz, br, br, br);
             }
+            if (last)
+                break;
             z = cz + 0.7 * rz;
         }
     }
@@ -159,20 +162,22 @@ static void gen_cumulus(gen *g, const cumulus_kind *k, double W, double D, doubl
 
 static void gen_cumulonimbus(gen *g, double W, double D, double H)
 {
-    static const cumulus_kind tower = {3, 5, 0.25, 0.38, 0.8, 0.1, 0.7, 0.3};
+    static const cumulus_kind tower = {2, 5, 0.25, 0.3, 0.8, 0.1, 0.5, 0.3};
     gen_cumulus(g, &tower, W, D, 0.84 * H);
+    /* where the anvil's mass sits downwind and across, for the whole anvil */
+    const double ax = W * urange(g, 0.0, 0.3), ay = D * urange(g, -0.2, 0.2);
     int na = 5 + (int)(u01(g) * 4.0);
     if (na > 8)
         na = 8;
     for (int i = 0; i < na; i++) {
-        double rz = H * urange(g, 0.04, 0.07);
+        double rz = H * urange(g, 0.05, 0.08);
         double cz = H * urange(g, 0.86, 0.93);
         if (cz + rz > H)
             cz = H - rz;
-        double cx = W * urange(g, 0.05, 0.3), cy = D * urange(g, -0.25, 0.25);
-        double rx = W * urange(g, 0.6, 0.8), ry = D * urange(g, 0.45, 0.65);
-        if (cx + rx > 1.1 * W) /* the anvil may overhang the envelope a little downwind */
-            rx = 1.1 * W - cx;
+        double cx = ax + W * urange(g, -0.15, 0.2), cy = ay + D * urange(g, -0.25, 0.25);
+        double rx = W * urange(g, 0.6, 0.95), ry = D * urange(g, 0.35, 0.7);
+        if (cx + rx > 1.2 * W) /* the anvil may overhang the envelope a little downwind */
+            rx = 1.2 * W - cx;
         add_ellipsoid(g, cx, cy, cz, rx, ry, rz);
     }
     /* the anvil's root: where the tower spreads into it */
