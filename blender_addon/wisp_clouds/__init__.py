@@ -8,7 +8,8 @@ bl_info = {
     "author": "wisp developers",
     "version": (0, 1, 0),
     "blender": (3, 4, 0),
-    "location": "View3D > Add > Volume > wisp Cloud / wisp Steam; Properties > Data > wisp",
+    "location": "View3D > Add > Volume > wisp Cloud (types) / wisp Cloud Layer / wisp Steam; "
+                "Properties > Data > wisp",
     "description": "Procedural clouds and steam with live VDB preview, bake sequences and "
                    "POV-Ray export",
     "doc_url": "",
@@ -18,8 +19,9 @@ bl_info = {
 import bpy
 
 from . import props, bake, handlers, ops, panel, export_pov  # binding loads via props
+from . import cloud_types
 
-_classes = ops.classes + export_pov.classes + panel.classes
+_classes = ops.classes + export_pov.classes + panel.classes + cloud_types.classes
 
 
 def register():
@@ -28,6 +30,7 @@ def register():
     props.register()
     for cls in _classes:
         bpy.utils.register_class(cls)
+    cloud_types.register()
     bpy.types.VIEW3D_MT_volume_add.append(panel.menu_add)
     bpy.types.TOPBAR_MT_file_export.append(export_pov.menu_func)
     handlers.register()
@@ -38,6 +41,7 @@ def unregister():
     bake.shutdown()
     bpy.types.TOPBAR_MT_file_export.remove(export_pov.menu_func)
     bpy.types.VIEW3D_MT_volume_add.remove(panel.menu_add)
+    cloud_types.unregister()
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)
     props.unregister()

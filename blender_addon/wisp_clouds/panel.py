@@ -148,8 +148,9 @@ def _wrap(text, n):
 
 
 def menu_add(self, context):
+    from . import cloud_types
     self.layout.separator()
-    self.layout.operator("wisp.add_cloud", text="wisp Cloud", icon="OUTLINER_OB_VOLUME")
+    cloud_types.menu_add(self, context)  # wisp Cloud (a submenu of types), wisp Cloud Layer
     self.layout.operator("wisp.add_steam", text="wisp Steam", icon="OUTLINER_OB_VOLUME")
 
 

@@ -17,7 +17,7 @@ from . import binding
 
 INT32_MAX = 2 ** 31 - 1
 # Models an artist picks in the panel (the "grid" model needs data, not knobs).
-PANEL_MODELS = ("cloud", "gas", "uniform")
+PANEL_MODELS = ("cloud", "gas", "uniform", "cloud_layer")
 
 
 def _changed(self, context):

@@ -23,6 +23,8 @@ from .grid import Grid, bake, bake_grid, byte_size, has_openvdb, vdb_grids, voxe
 from .scene import Scene
 from .render import Image, render, render_image, view_apply
 from .export import export_pov
+from .cloud_types import (CloudType, cloud_types, cloud_generate, cloud_type_params,
+                          cloud_type_base)
 
 
 def version():
@@ -37,6 +39,7 @@ def version_number():
 
 
 __all__ = [
+    "CloudType", "cloud_types", "cloud_generate", "cloud_type_params", "cloud_type_base",
     "__version__", "WispError", "LibraryNotFound", "load", "library_path", "version",
     "version_number", "Context", "default_context", "ParamInfo", "Model", "models",
     "model_names", "params", "Phase", "phases", "phase_eval",

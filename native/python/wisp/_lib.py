@@ -110,6 +110,11 @@ class Primitive_t(Structure):
                 ("rounding", c_double), ("strength", c_double)]
 
 
+class CloudTypeInfo_t(Structure):
+    _fields_ = [("name", c_char_p), ("help", c_char_p), ("default_size", c_double * 3),
+                ("billow", c_double)]
+
+
 class Df3Options_t(Structure):
     _fields_ = [("bits", c_int), ("scale", c_double), ("pad", c_int)]
 
@@ -183,6 +188,10 @@ _SIGNATURES = {
     "wisp_volume_set_bounds": (ST, [VOLUME_P, D3, D3, c_int]),
     "wisp_volume_get_bounds": (None, [VOLUME_P, D3, D3]),
     "wisp_volume_add_primitive": (ST, [VOLUME_P, POINTER(Primitive_t)]),
+    "wisp_cloud_type_count": (c_size_t, []),
+    "wisp_cloud_type_get_info": (ST, [c_size_t, POINTER(CloudTypeInfo_t)]),
+    "wisp_cloud_generate": (ST, [c_char_p, c_uint32, POINTER(c_double * 3), POINTER(c_double * 3),
+                                 POINTER(Primitive_t), c_size_t, POINTER(c_size_t)]),
     "wisp_volume_primitive_count": (c_size_t, [VOLUME_P]),
     "wisp_volume_set_grid": (ST, [VOLUME_P, c_size_t, c_size_t, c_size_t, POINTER(c_float)]),
     "wisp_volume_load_df3": (ST, [VOLUME_P, c_char_p]),
