@@ -65,7 +65,7 @@ static void test_uniform(void)
 
 static void test_param_tables(void)
 {
-    CHECK(wisp_model_count() == 4);
+    CHECK(wisp_model_count() == 5); /* uniform, gas, cloud, grid, cloud_layer */
     for (size_t m = 0; m < wisp_model_count(); m++) {
         const char *name = wisp_model_name(m);
         CHECK(name != NULL && wisp_model_help(m) != NULL);
@@ -89,7 +89,7 @@ static void test_param_tables(void)
         wisp_param_info p;
         CHECK(wisp_model_param_info(name, n, &p) == WISP_STATUS_INVALID_ARGUMENT);
     }
-    CHECK(wisp_model_name(4) == NULL);
+    CHECK(wisp_model_name(5) == NULL);
     size_t n;
     CHECK(wisp_model_param_count("smoke", &n) == WISP_STATUS_INVALID_ARGUMENT);
 

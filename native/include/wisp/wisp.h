@@ -198,7 +198,7 @@ typedef struct wisp_param_info {
     const char *help; /* one line */
 } wisp_param_info;
 
-/* Models: "uniform", "gas", "cloud", "grid" (docs/models.md gives each
+/* Models: "uniform", "gas", "cloud", "grid", "cloud_layer" (docs/models.md gives each
  * model's equations and parameters).  The tables are static and may be
  * read from any thread. */
 WISP_API size_t wisp_model_count(void);
