@@ -81,6 +81,8 @@ def test_every_thesis_figure_has_a_scene():
             "fig4_3_internal_shading", "default"]
     # beyond the thesis: the light of the path and multiple-scattering work
     beyond = ["minimal.json", "cumulus_backlit.json", "cumulus_low_sun.json"]
+    # and the cloud types' and the cloud layer's gallery (docs/gallery.md)
+    beyond += [s for s in SCENES if s.startswith("cloud_")]
     assert sorted(w + ".json" for w in want) == sorted(s for s in SCENES if s not in beyond)
 
 
