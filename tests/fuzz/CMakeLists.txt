@@ -85,13 +85,15 @@ if(WISP_FUZZ)
   # Smaller set-up tables, same code (each is exact, or only changes noise
   # values, at any size): CLOUD_CELLS, MARCH_SKIP_RES (the cloud model's
   # culling cells and the marcher's empty-space cells) 4 a side instead of
-  # 32, NOISE_LATTICE_N (Ebert's value lattice) 8 instead of 64.  At full
-  # size they cost tens of milliseconds an input under ASan (a 1 MiB noise
-  # table per committed volume, 32^3 cell tests per cloud and per render).
+  # 32, NOISE_LATTICE_N (Ebert's value lattice) 8 instead of 64,
+  # LAYER_MAP_CAP (a cloud layer's procedural maps) 32 texels across instead
+  # of up to 2048.  At full size they cost tens of milliseconds an input
+  # under ASan (a 1 MiB noise table per committed volume, 32^3 cell tests
+  # per cloud and per render), and a layer's maps up to seconds.
   # PUBLIC, so that the targets, which read private headers, see the same
   # struct layouts.
   target_compile_definitions(wisp_fuzz_lib PRIVATE WISP_BUILDING_LIBRARY WISP_HAVE_OPENVDB=0
-    PUBLIC WISP_STATIC CLOUD_CELLS=4 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8)
+    PUBLIC WISP_STATIC CLOUD_CELLS=4 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8 LAYER_MAP_CAP=32)
   target_include_directories(wisp_fuzz_lib
     PUBLIC ${PROJECT_SOURCE_DIR}/native/include ${PROJECT_BINARY_DIR}/native/include
     PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS} ${WISP_OPENEXR_INCLUDE_DIRS})

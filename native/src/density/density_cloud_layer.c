@@ -121,6 +121,12 @@ static const float profiles[4][4] = {
 };
 
 #define LAYER_OCTAVES 3.0f
+/* Texels across the procedural maps at most, whatever map_resolution asks
+ * (a build may lower it: the fuzz build uses 32, so that a commit costs no
+ * second of noise; the maps then differ). */
+#ifndef LAYER_MAP_CAP
+#define LAYER_MAP_CAP 2048
+#endif
 
 typedef struct layer_state {
     noise_tables noise;
@@ -206,6 +212,8 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
     const vec3 size = v3_sub(v->bounds.max, v->bounds.min);
     const float cov = density_param(v, LP_COVERAGE);
     int res = (int)v->params[LP_MAP_RESOLUTION];
+    if (res > LAYER_MAP_CAP)
+        res = LAYER_MAP_CAP;
     const int from_png = v->grid && v->grid_dims[0] > 0 && v->grid_dims[1] > 0;
     if (from_png) {
         s->nx = (int)v->grid_dims[0];
