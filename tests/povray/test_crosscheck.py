@@ -37,6 +37,7 @@ CASES = {
     # under a coloured sky light)
     "msgrid_hg": "procedural",
     "msgrid_sky": "procedural",
+    "cloud_layer": "procedural",
     # the Gardner sky goes to POV-Ray as a 2048x1024 image map (per-pixel lookup)
     "sky_cloud": "sky",
     "spiral_df3": "grid",

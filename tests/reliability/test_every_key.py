@@ -28,6 +28,7 @@ TWO_FORMS = {
     "march.cache",                   # "auto", a number, or false
     "march.step",                    # "auto" or a length
     "background",                    # a colour or {"sky": ...}
+    "volumes[0].shape",              # primitives, or {"generate": TYPE, ...}
 }
 
 

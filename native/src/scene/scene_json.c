@@ -25,7 +25,9 @@
 #include "json_read.h"
 #include "model_lookup.h"
 #include "scene.h"
+#include "scene_generate.h"
 #include "scene_json.h"
+#include "scene_layer.h"
 #include "scene_transform.h"
 #include "vdb_module.h"
 #include "view.h"
@@ -860,7 +862,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
 {
     static const char *const keys[] = {"name",  "model", "bounds",      "params", "shape",
                                        "file",  "grid",  "level_set_to_fog", "optics",
-                                       "self_shadow", "shadow", "transform"};
+                                       "self_shadow", "shadow", "transform", "weather_map"};
     static const char *const bkeys[] = {"min", "max", "shape"};
     static const char *const bshapes[] = {"box", "sphere"};
     static const char *const shadows[] = {"density", "bounds", "none"};
@@ -939,16 +941,21 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     /* The cloud's implicit macro shape. */
     const cJSON *jsh = jr_get(jv, "shape");
     aabb extent = {v3(INFINITY, INFINITY, INFINITY), v3(-INFINITY, -INFINITY, -INFINITY)};
-    int have_extent = 0;
+    int have_extent = 0, generated = 0;
+    double gen_base = 0;
     if (jsh) {
         jr_path_key(p, path, "shape");
         if (!is_cloud)
             return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
                          "only the cloud model has a macro shape (this volume's model is %s)", model);
-        if ((st = jr_need_array(r, jsh, p, "primitives {\"type\": \"sphere\"|\"ellipsoid\"|\"box\"|\"blob\", ...}")))
+        if (cJSON_IsObject(jsh)) {
+            if ((st = scene_read_generated_shape(r, jsh, p, sv->volume, jr_get(jv, "params"), &extent, &gen_base)))
+                return st;
+            have_extent = generated = 1;
+        } else if ((st = jr_need_array(r, jsh, p, "primitives {\"type\": \"sphere\"|\"ellipsoid\"|\"box\"|\"blob\", ...}, or {\"generate\": TYPE, ...}")))
             return st;
         size_t i = 0;
-        for (const cJSON *c = jsh->child; c; c = c->next, i++) {
+        for (const cJSON *c = generated ? NULL : jsh->child; c; c = c->next, i++) {
             char q[JR_PATH_MAX];
             jr_path_index(q, p, i);
             wisp_primitive prim;
@@ -1027,6 +1034,14 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
         }
     }
     const cJSON *jb = jr_get(jv, "bounds");
+    if (!strcmp(model, "cloud_layer")) {
+        if ((st = scene_read_layer(r, jv, path, sv->volume, jb != NULL, mn, mx)))
+            return st;
+    } else if (jr_get(jv, "weather_map")) {
+        jr_path_key(p, path, "weather_map");
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
+                       "only the cloud_layer model reads a weather map (this volume's model is %s)", model);
+    }
     if (jb) {
         jr_path_key(p, path, "bounds");
         int sh = 0;
@@ -1052,6 +1067,8 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     jr_path_key(p, path, "bounds");
     if ((st = volume_set_bounds(sv->volume, mn, mx, bshape)))
         return lib_fail(r, st, p);
+    if (generated && (st = scene_generate_set_base(r, path, sv->volume, jr_get(jv, "params"), gen_base)))
+        return st;
     if (jr_get(jv, "transform")) {
         double m[16];
         jr_path_key(p, path, "transform");
