@@ -79,7 +79,9 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
     mc->pov_threshold = isfinite(ms->pov37.aa_threshold) ? ms->pov37.aa_threshold : 0.1;
 
     mc->seed = ms->seed;
-    size_t nv = scene->volume_count, nl = scene->light_count;
+    size_t ns = scene->volume_count, nl = scene->light_count, nv = ns;
+    for (size_t v = 0; v < ns; v++)
+        nv += scene->volumes[v].emission != NULL;
     /* the exact integrator takes the sky light as directional lights;
      * the path integrator meets the background itself */
     size_t nsky = scene->sky_light && mc->integrator == WISP_INTEGRATOR_EXACT ? MARCH_SKY_DIRECTIONS : 0;
@@ -91,17 +93,29 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
     }
     mc->volume_count = nv;
     mc->light_count = nl + nsky;
+    /* the scene's volumes, then their emission grids in the same order */
     for (size_t v = 0; v < nv; v++) {
-        const scene_volume *sv = &scene->volumes[v];
+        const scene_volume *sv = v < ns ? &scene->volumes[v] : NULL;
         march_volume *mv = &mc->volumes[v];
-        mv->vol = sv->volume;
-        mv->box = sv->volume->bounds;
+        if (!sv) {
+            for (size_t k = 0, seen = ns; k < ns; k++)
+                if (scene->volumes[k].emission && seen++ == v)
+                    sv = &scene->volumes[k];
+            mv->vol = sv->emission;
+            mv->emitter = &sv->emitter;
+        } else {
+            mv->vol = sv->volume;
+        }
+        mv->box = mv->vol->bounds;
         vec3 a = clamp_v(sv->optics.absorption), s = clamp_v(sv->optics.scattering);
         float x = clamp_coef(sv->optics.extinction);
         mv->extinction = v3_madd(a, s, x);
         mv->scattering = s;
         mv->emission = clamp_v(sv->optics.emission);
-        mv->scatters = s.x > 0.0f || s.y > 0.0f || s.z > 0.0f;
+        if (mv->emitter) {
+            mv->extinction = mv->scattering = mv->emission = v3(0.0f, 0.0f, 0.0f);
+        }
+        mv->scatters = !mv->emitter && (s.x > 0.0f || s.y > 0.0f || s.z > 0.0f);
         /* A volume that does not scatter still counts in the phase average
          * (POVRAY.md 3.2), as POV-Ray's default media type: isotropic (its
          * type is part of the scattering block, which such media lack). */
@@ -122,8 +136,8 @@ wisp_status march_ctx_init(march_ctx *mc, const wisp_scene *scene, wisp_integrat
          * which Henyey-Greenstein reaches at g 0.65.  A sharper lobe (a
          * water droplet's spike) would draw single directions as spots. */
         mv->sky_g = fmaxf(-0.65f, fminf(0.65f, 0.94f * mv->mean_cosine));
-        mv->self_shadow = sv->self_shadow != 0;
-        mv->shadow = sv->shadow;
+        mv->self_shadow = !mv->emitter && sv->self_shadow != 0;
+        mv->shadow = mv->emitter ? SHADOW_NONE : sv->shadow;
         float diag = v3_len(v3_sub(mv->box.max, mv->box.min));
         mv->step = isfinite(ms->step) && ms->step > 0.0f ? ms->step : diag / MARCH_AUTO_STEPS;
         mv->shadow_step = isfinite(ms->shadow_step) && ms->shadow_step > 0.0f
@@ -462,7 +476,7 @@ void march_source(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d, const 
         const march_volume *mv = &mc->volumes[act[a]];
         float da = dens[a];
         st = v3_madd(st, mv->extinction, da);
-        S = v3_madd(S, mv->emission, da);
+        S = mv->emitter ? v3_add(S, emitter_radiance(mv->emitter, da)) : v3_madd(S, mv->emission, da);
         if (mv->scatters && da > 0.0f) {
             ss = v3_madd(ss, mv->scattering, da);
             scatter = 1;
@@ -488,12 +502,16 @@ void march_source(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d, const 
             float alpha = v3_dot(to_light, d);
             /* POVRAY.md 3.2: the plain average of k over every medium here */
             float k = 0.0f;
+            int nk = 0;
             for (int a = 0; a < nact; a++) {
                 const march_volume *mv = &mc->volumes[act[a]];
+                if (mv->emitter && mc->integrator != WISP_INTEGRATOR_POV37)
+                    continue;
                 k += mc->lights[l].volumes_only ? mv->phase.mean * phase_hg_eval(mv->sky_g, alpha)
                                                 : phase_eval(&mv->phase, alpha);
+                nk++;
             }
-            k /= (float)nact;
+            k /= (float)nk;
             vec3 in = v3(0, 0, 0);
             for (int a = 0; a < nact; a++) {
                 const march_volume *mv = &mc->volumes[act[a]];

@@ -16,6 +16,13 @@
  * exp(-optical depth) of every volume on the way that shadows m (all volumes
  * whose shadow is not "none", and m itself only if self_shadow is on).
  *
+ * A volume's emission grid (fire, emitter.h) is marched as one more volume
+ * after the scene's, with its own bounds: epsilon there is
+ * emitter_radiance() of its density, and it has no extinction, no
+ * scattering and casts no shadow.  The exact integrator leaves it out of
+ * the phase average (it does not scatter); pov37 counts it, as POV-Ray
+ * counts every media present.
+ *
  * Light at a sample comes from march_light_in(): a shadow ray per light,
  * or, when the context has a shadow lookup (shadow tables, shadow_table.h), the
  * lookup instead; nothing else in the marcher knows which.
@@ -67,6 +74,9 @@ typedef struct march_volume {
     march_msgrid ms;      /* exact: multiply scattered light (march_msgrid.h) */
     float mean_cosine;    /* the phase's <alpha>, for the grid's anisotropy */
     float sky_g;          /* exact: the Henyey-Greenstein g the sky directions scatter by */
+    /* an emission grid's volume (scene_volume.emission): emits
+     * emitter_radiance(emitter, density), nothing else; NULL: E above */
+    const scene_emitter *emitter;
 } march_volume;
 
 typedef struct march_light {

@@ -232,7 +232,8 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             vec3 st = v3_scale(mv->extinction, dens), ss = v3_scale(mv->scattering, dens);
             /* sources, counted at every tentative collision (the collision
              * estimator: E[sum of w eps / mu] = integral of T eps) */
-            vec3 src = v3_add(v3_scale(mv->emission, dens), v3_mul(ss, s->ambient));
+            vec3 eps = mv->emitter ? emitter_radiance(mv->emitter, dens) : v3_scale(mv->emission, dens);
+            vec3 src = v3_add(eps, v3_mul(ss, s->ambient));
             if (!last)
                 L = v3_add(L, v3_scale(v3_mul(beta, src), 1.0f / mu));
             /* the event, by spectral tracking (Kutz et al. 2017, "Spectral

@@ -53,6 +53,11 @@
 #include "shape.h"
 #include "sky.h"
 
+/* Entries of a blackbody emission grid's colour map: POV-Ray's most
+ * (MAX_BLEND_MAP_ENTRIES); the map's linear blend between them is within
+ * 1e-4 of the curve, relative, for a 1000-2000 K flame. */
+#define POV_EMITTER_MAP 256
+
 /* ---- number formatting ------------------------------------------------- */
 
 /* The shortest %g text that reads back as the same float: 0.1f prints as
@@ -722,11 +727,19 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
 {
     const scene_optics *op = &sv->optics;
     const pov_volume_plan *pl = &vo->plan;
+    const scene_emitter *em = &sv->emitter;
     float k = (float)vo->scale;
     vec3 absorption = v3_scale(op->absorption, k);
     vec3 scattering = v3_scale(op->scattering, k);
     /* wisp's sigma_s * ambient in-scattering becomes emission. */
     vec3 emission = v3_add(v3_scale(op->emission, k), v3_mul(scattering, sc->ambient));
+    /* An emission grid: colour mode emits colour x strength x value, which
+     * is linear in the df3; a blackbody is not, and goes through a colour
+     * map of POV_EMITTER_MAP entries (emitter_radiance at each). */
+    if (em->kind == EMITTER_COLOR)
+        emission = v3_scale(em->color, em->strength * k);
+    else if (em->kind == EMITTER_BLACKBODY)
+        emission = v3(1.0f, 1.0f, 1.0f);
     const march_pov37 *m = &sc->march.pov37;
     double ext[3];
     double lo[3];
@@ -758,6 +771,12 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
                "// so that interpolate 1's samples (i/N) land on the voxel centres.\n",
             vo->df3_file, pl->n[0], pl->n[1], pl->n[2], pl->pad, vo->dims[0], vo->dims[1],
             vo->dims[2], opt->bits);
+    if (em->kind != EMITTER_NONE)
+        put(o, "// The emission grid \"%s\" (fire): it emits only, %s.\n", em->grid,
+            em->kind == EMITTER_COLOR
+                ? "colour x strength x the grid's value"
+                : "Principled Volume's blackbody of the value read as a temperature, through\n"
+                  "// the colour map (the emission coefficient at each df3 value)");
     put(o, "// df3 value 1 stands for density %s (max density %s), so each coefficient\n"
            "// below is wisp's optics times %s; wisp's ambient in-scattering\n"
            "// (scattering x ambient_light) is added to the emission.\n",
@@ -794,6 +813,15 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
     }
     put(o, "      density {\n        density_file df3 \"%s\" interpolate %d\n", vo->df3_file,
         vo->interpolate);
+    if (em->kind == EMITTER_BLACKBODY) {
+        put(o, "        color_map {\n");
+        for (int j = 0; j < POV_EMITTER_MAP; j++) {
+            double x = (double)j / (POV_EMITTER_MAP - 1);
+            put(o, "          [%s rgb %s]\n", num(f, x),
+                pcol(f, emitter_radiance(em, (float)(x * vo->scale))));
+        }
+        put(o, "        }\n");
+    }
     /* The df3 keeps wisp's axis order (x fastest, then wisp y, then z), so
      * that it reads back into wisp unchanged; POV-Ray reads its second axis
      * as its own y, which is wisp's z: the matrix swaps them back. */
@@ -889,18 +917,40 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
         return e;
     }
     wisp_status s = WISP_STATUS_OK;
+    /* What is written: the scene's volumes, then each one's emission grid
+     * as an emitting volume of its own (a view, owning nothing). */
     size_t nv = scene->volume_count;
+    for (size_t i = 0; i < scene->volume_count; i++)
+        nv += scene->volumes[i].emission != NULL;
     vol_out *vols = calloc(nv ? nv : 1, sizeof *vols);
-    if (!vols) {
-        free(dir), free(stem);
+    scene_volume *xv = calloc(nv ? nv : 1, sizeof *xv);
+    if (!vols || !xv) {
+        free(vols), free(xv), free(dir), free(stem);
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "%s: out of memory", path);
+    }
+    for (size_t i = 0, e = scene->volume_count; i < scene->volume_count; i++) {
+        xv[i] = scene->volumes[i];
+        xv[i].emission = NULL;
+        xv[i].emitter.kind = EMITTER_NONE;
+        if (!scene->volumes[i].emission)
+            continue;
+        scene_volume *x = &xv[e++];
+        *x = scene->volumes[i];
+        snprintf(x->name, sizeof x->name, "%.*s_emission", SCENE_NAME_MAX - 10,
+                 scene->volumes[i].name);
+        x->volume = scene->volumes[i].emission;
+        x->emission = NULL;
+        scene_optics_default(&x->optics);
+        x->optics.absorption = x->optics.scattering = v3(0.0f, 0.0f, 0.0f);
+        x->self_shadow = 0;
+        x->shadow = SHADOW_NONE;
     }
     char suffix[32] = "";
     if (opt->frame >= 0)
         snprintf(suffix, sizeof suffix, "_%04d", opt->frame);
     for (size_t i = 0; i < nv && !s; i++) {
         vol_out *vo = &vols[i];
-        const scene_volume *sv = &scene->volumes[i];
+        const scene_volume *sv = &xv[i];
         safe_name(sv->name, i, vo->name, sizeof vo->name);
         for (size_t j = 0; j < i; j++)
             if (!strcmp(vols[j].name, vo->name)) {
@@ -986,7 +1036,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
     /* Slow part: bake and stage every df3 (cancellable). */
     for (size_t i = 0; i < nv && !s; i++) {
         sub_progress sp = {progress, user, (double)i / (double)nv, 1.0 / (double)nv};
-        s = stage_volume(scene, &scene->volumes[i], &vols[i], opt, &sp);
+        s = stage_volume(scene, &xv[i], &vols[i], opt, &sp);
     }
     if (!s && progress && !progress(user, 1.0))
         s = wisp_fail(ctx, WISP_STATUS_CANCELLED, "export cancelled");
@@ -1007,7 +1057,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
         write_background(&o, &f, scene, &sky);
         write_solids(&o, &f, scene);
         for (size_t i = 0; i < nv; i++)
-            write_volume(&o, &f, scene, &scene->volumes[i], &vols[i], opt);
+            write_volume(&o, &f, scene, &xv[i], &vols[i], opt);
         if (o.err)
             s = wisp_fail(ctx, WISP_STATUS_IO, "%s: write failed", path);
     }
@@ -1054,6 +1104,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
     free(sky.png_path);
     free(sky.part_path);
     free_vols(vols, nv);
+    free(xv);
     free(dir);
     free(stem);
     return s;

@@ -107,8 +107,10 @@ void wisp_scene_destroy(wisp_scene *scene)
 {
     if (!scene)
         return;
-    for (size_t i = 0; i < scene->volume_count; i++)
+    for (size_t i = 0; i < scene->volume_count; i++) {
         wisp_volume_destroy(scene->volumes[i].volume);
+        wisp_volume_destroy(scene->volumes[i].emission);
+    }
     free(scene->volumes);
     free(scene->lights);
     free(scene->solids);

@@ -9,6 +9,7 @@
 
 #include <stddef.h>
 #include "density.h"
+#include "emitter.h"
 #include "phase.h"
 #include "vec.h"
 #include "wisp/wisp.h"
@@ -83,6 +84,13 @@ typedef struct scene_volume {
     scene_optics optics;
     int self_shadow;     /* attenuate light inside this volume (thesis 4.2) */
     volume_shadow shadow;
+    /* Fire (emitter.h): the emission-only volume of a second grid of the
+     * same file, committed and owned by the scene (NULL: none), and how
+     * its values emit.  It neither absorbs nor scatters nor shadows;
+     * the integrators march it as a volume of its own with its own bounds,
+     * and the POV-Ray export writes it as an emitting media. */
+    wisp_volume *emission;
+    scene_emitter emitter;
 } scene_volume;
 
 typedef enum background_type { BACKGROUND_COLOR = 0, BACKGROUND_SKY = 1 } background_type;

@@ -828,12 +828,106 @@ static wisp_status read_optics(const json_reader *r, const cJSON *jo, const char
     return read_phase(r, jp, p, &o->phase);
 }
 
+/* "emission_grid": fire, a second grid of the volume's .vdb that emits
+ * (emitter.h): {"grid": name, "mode": "blackbody" | "color", then
+ * "temperature", "intensity", "tint" (blackbody) or "color", "strength"
+ * (color)}.  The grid is read as the volume's is, and placed as the
+ * volume's grid is placed: its own OpenVDB bounds, moved and stretched as
+ * the volume's explicit "bounds" move and stretch the volume's grid. */
+static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, const char *path,
+                                      const cJSON *jf, const char *model, scene_volume *sv,
+                                      const double gmin[3], const double gmax[3],
+                                      const double mn[3], const double mx[3])
+{
+    static const char *const keys[] = {"grid", "mode", "temperature", "intensity",
+                                       "tint", "color", "strength"};
+    static const char *const modes[] = {"blackbody", "color"};
+    char p[JR_PATH_MAX];
+    if (strcmp(model, "grid") || !cJSON_IsString(jf) || !has_suffix(jf->valuestring, ".vdb"))
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path,
+                       "only a grid volume reading a .vdb has a second grid to emit by "
+                       "(this volume's model is %s%s)",
+                       model, strcmp(model, "grid") ? "" : " reading a df3");
+    if (!cJSON_IsObject(je))
+        return jr_type_error(r, path,
+                             "an object {\"grid\": \"flame\", \"mode\": \"blackbody\" or \"color\", ...}",
+                             je);
+    wisp_status st = jr_check_object(r, je, path, keys, COUNT(keys));
+    if (st)
+        return st;
+    scene_emitter *e = &sv->emitter;
+    emitter_default(e);
+    const cJSON *jg = jr_get(je, "grid");
+    jr_path_key(p, path, "grid");
+    if (!jg)
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path,
+                       "an emission grid needs \"grid\": the name of a float grid of %.200s "
+                       "(Mantaflow writes \"flame\" and \"heat\")",
+                       jf->valuestring);
+    if (!cJSON_IsString(jg) || !*jg->valuestring || strlen(jg->valuestring) >= EMITTER_GRID_MAX)
+        return jr_type_error(r, p, "the name of a float grid in the .vdb (\"flame\", \"heat\", ...)", jg);
+    snprintf(e->grid, sizeof e->grid, "%s", jg->valuestring);
+    int mode = 0;
+    if ((st = jr_enum(r, je, path, "mode", modes, COUNT(modes), &mode)))
+        return st;
+    e->kind = mode ? EMITTER_COLOR : EMITTER_BLACKBODY;
+    static const char *const bb_only[] = {"temperature", "intensity", "tint"};
+    static const char *const color_only[] = {"color", "strength"};
+    const char *const *other = mode ? bb_only : color_only;
+    size_t nother = mode ? COUNT(bb_only) : COUNT(color_only);
+    for (size_t i = 0; i < nother; i++)
+        if (jr_get(je, other[i])) {
+            jr_path_key(p, path, other[i]);
+            return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p,
+                           "\"%s\" belongs to the %s mode; this emission grid's mode is \"%s\"",
+                           other[i], mode ? "blackbody" : "color", modes[mode]);
+        }
+    if (mode) {
+        st = jr_color(r, je, path, "color", &e->color);
+        if (!st)
+            st = jr_float(r, je, path, "strength", &e->strength,
+                          (jr_range){0, 1e6, 0, 0, "an emission strength per unit of the grid"});
+    } else {
+        st = jr_float(r, je, path, "temperature", &e->temperature,
+                      (jr_range){0, 1e5, 1, 0, "kelvin per unit of the grid"});
+        if (!st)
+            st = jr_float(r, je, path, "intensity", &e->intensity,
+                          (jr_range){0, 1, 0, 0, "Principled Volume's blackbody intensity"});
+        if (!st)
+            st = jr_color(r, je, path, "tint", &e->tint);
+    }
+    if (st)
+        return st;
+
+    if ((st = wisp_volume_create(r->ctx, "grid", &sv->emission)))
+        return lib_fail(r, st, path);
+    double imode = 1.0;
+    if (wisp_volume_get_param(sv->volume, "interpolate", &imode) == WISP_STATUS_OK &&
+        (st = wisp_volume_set_param(sv->emission, "interpolate", imode)))
+        return lib_fail(r, st, path);
+    int have = 0;
+    double emin[3], emax[3];
+    jr_path_key(p, path, "grid");
+    if ((st = read_grid_file(r, jf, p, e->grid, 0, sv->emission, &have, emin, emax)))
+        return st;
+    for (int a = 0; a < 3; a++) {
+        /* the affine map that took the volume's own grid bounds to its bounds */
+        double k = (mx[a] - mn[a]) / (gmax[a] - gmin[a]);
+        emin[a] = mn[a] + (emin[a] - gmin[a]) * k;
+        emax[a] = mn[a] + (emax[a] - gmin[a]) * k;
+    }
+    if ((st = wisp_volume_set_bounds(sv->emission, emin, emax, WISP_BOUNDS_BOX)) ||
+        (st = wisp_volume_commit(sv->emission)))
+        return lib_fail(r, st, path);
+    return WISP_STATUS_OK;
+}
+
 static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char *path, wisp_scene *s,
                                size_t index)
 {
     static const char *const keys[] = {"name",  "model", "bounds",      "params", "shape",
                                        "file",  "grid",  "level_set_to_fog", "optics",
-                                       "self_shadow", "shadow"};
+                                       "self_shadow", "shadow", "emission_grid"};
     static const char *const bkeys[] = {"min", "max", "shape"};
     static const char *const bshapes[] = {"box", "sphere"};
     static const char *const shadows[] = {"density", "bounds", "none"};
@@ -1041,6 +1135,19 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
 
     if ((st = wisp_volume_commit(sv->volume)))
         return lib_fail(r, st, path);
+    emitter_default(&sv->emitter);
+    if (jr_get(jv, "emission_grid")) {
+        jr_path_key(p, path, "emission_grid");
+        double bmin[3], bmax[3];
+        wisp_volume_get_bounds(sv->volume, bmin, bmax);
+        if (!have_grid_bounds) {
+            memcpy(gmin, bmin, sizeof gmin);
+            memcpy(gmax, bmax, sizeof gmax);
+        }
+        if ((st = read_emission_grid(r, jr_get(jv, "emission_grid"), p, jf, model, sv, gmin, gmax,
+                                     bmin, bmax)))
+            return st;
+    }
     return WISP_STATUS_OK;
 }
 
