@@ -50,6 +50,17 @@ EXPECT = {
     "sun_angle.json": "lights[0].angle: 200 must be less than 180",
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
+    "emission_grid_missing.json": "fire.vdb: no grid named 'fuel'",
+    "emission_grid_vec3.json": "fire.vdb: grid 'velocity' holds vec3s",
+    "emission_grid_negative_temperature.json":
+        "volumes[0].emission_grid.temperature: -300 must be greater than 0",
+    "emission_grid_no_name.json": 'volumes[0].emission_grid: an emission grid needs "grid"',
+    "emission_grid_on_cloud.json": "volumes[0].emission_grid: only a grid volume reading a .vdb",
+    "emission_grid_mode.json": 'volumes[0].emission_grid.mode: unknown value "plasma"',
+    "emission_grid_mixed_keys.json":
+        'volumes[0].emission_grid.temperature: "temperature" belongs to the blackbody mode',
+    "emission_grid_intensity.json": "volumes[0].emission_grid.intensity: 2 is above the maximum 1",
+    "emission_grid_negative_color.json": "volumes[0].emission_grid.color[1]: -0.5 is negative",
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.
@@ -64,7 +75,7 @@ def test_every_bad_file_is_listed():
 def copy_bad(tmp_path, name):
     # Work on a copy so that messages name a path we know; grid files beside it.
     for f in os.listdir(BAD_DIR):
-        if f == name or f.endswith(".df3"):
+        if f == name or f.endswith((".df3", ".vdb")):
             shutil.copy(os.path.join(BAD_DIR, f), tmp_path / f)
     return tmp_path / name
 
@@ -88,7 +99,8 @@ def test_bad_scene_bake_writes_nothing(tmp_path, name):
 # The same files, through the renderer: an existing output stays as it was.
 RENDER = ["camera_along_up.json", "zero_image.json", "fov_0.json", "fov_180.json",
           "negative_color.json", "negative_scattering.json", "unknown_light.json", "nan.json",
-          "missing_df3.json", "unknown_key.json"]
+          "missing_df3.json", "unknown_key.json", "emission_grid_missing.json",
+          "emission_grid_negative_temperature.json"]
 
 
 @pytest.mark.parametrize("name", RENDER)
