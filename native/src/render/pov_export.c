@@ -817,7 +817,7 @@ static void write_volume(pov_out *o, fmtbuf *f, const wisp_scene *sc, const scen
         put(o, "        color_map {\n");
         for (int j = 0; j < POV_EMITTER_MAP; j++) {
             double x = (double)j / (POV_EMITTER_MAP - 1);
-            put(o, "          [%s rgb %s]\n", num(f, x),
+            put(o, "          [%s %s]\n", num(f, x),
                 pcol(f, emitter_radiance(em, (float)(x * vo->scale))));
         }
         put(o, "        }\n");
