@@ -1,7 +1,9 @@
 /* cmd_import.c: `wisp import FILE.df3|FILE.vdb -o SCENE.json`: writes a
  * ready-to-render scene around a density grid: one grid volume that reads
  * the file (for a .vdb, the grid named on the command line or density, and
- * no other), a camera that frames it, a sun and a sky colour.  The scene is
+ * no other), a camera that frames it, a sun and a sky colour.  FILE may be
+ * a numbered sequence (fluid_data_####.vdb, import_sequence.h): one scene
+ * naming the pattern, framed over every frame.  The scene is
  * written to a temporary file beside SCENE.json, read back through the
  * library's own scene reader (so a scene it writes always loads), and only
  * then renamed over SCENE.json. */
@@ -18,6 +20,7 @@
 
 #include "cli.h"
 #include "cli_json.h"
+#include "import_sequence.h"
 
 static void usage(FILE *f)
 {
@@ -43,7 +46,14 @@ static void usage(FILE *f)
             "  -h, --help       this help\n"
             "\n"
             "FILE is written into the scene relative to SCENE.json's folder when it lies\n"
-            "inside it, otherwise as an absolute path.\n");
+            "inside it, otherwise as an absolute path.\n"
+            "\n"
+            "A numbered sequence, FILE with one run of '#' in its name (a simulation's\n"
+            "cache/fluid_data_####.vdb; quote it for the shell), gives one scene whose grid\n"
+            "volume names the pattern: every frame is read, and the camera and the default\n"
+            "density frame the union of their bounds, so the whole sequence renders with\n"
+            "one of each; the scene leaves the bounds to each frame's own .vdb (--bounds is\n"
+            "refused).  Frames whose grid has no active voxels are counted, not refused.\n");
 }
 
 static int parse_bounds(const char *s, double mn[3], double mx[3])
@@ -104,6 +114,49 @@ static char *grid_reference(const char *grid_path, const char *scene_path)
     if (!strncmp(gabs, dabs, ld) && gabs[ld] == '/')
         return strdup(gabs + ld + 1);
     return strdup(gabs);
+}
+
+/* The scene text: one grid volume reading ref, framed by the camera at pos
+ * looking at c.  A sequence's scene leaves the bounds out (write_bounds 0),
+ * so that every frame keeps its own .vdb's. */
+static void emit_scene(FILE *f, const char *note, const double pos[3], const double c[3],
+                       const char *name, const char *ref, int vdb, const char *grid_name,
+                       int level_set, int write_bounds, const double bmin[3], const double bmax[3],
+                       double density)
+{
+    fprintf(f, "{\n  \"comment\": ");
+    cli_json_string(f, note);
+    fprintf(f, ",\n  \"camera\": {\"type\": \"perspective\", \"position\": ");
+    cli_json_vec3(f, pos);
+    fprintf(f, ", \"look_at\": ");
+    cli_json_vec3(f, c);
+    fprintf(f, ", \"up\": [0, 0, 1], \"fov\": 40},\n");
+    fprintf(f, "  \"image\": {\"width\": 640, \"height\": 360, \"spp\": 1},\n");
+    fprintf(f, "  \"background\": [0.62, 0.7, 0.8],\n");
+    fprintf(f, "  \"ambient\": [0.1, 0.1, 0.1],\n");
+    fprintf(f, "  \"lights\": [{\"type\": \"directional\", \"direction\": [1, 1, -1.5], \"color\": [1, 0.96, 0.9]}],\n");
+    fprintf(f, "  \"volumes\": [{\n    \"name\": ");
+    cli_json_string(f, name);
+    fprintf(f, ",\n    \"model\": \"grid\",\n    \"file\": ");
+    cli_json_string(f, ref);
+    if (vdb) {
+        /* always named: the scene says which grid it renders */
+        fprintf(f, ",\n    \"grid\": ");
+        cli_json_string(f, grid_name ? grid_name : "density");
+        if (level_set)
+            fprintf(f, ",\n    \"level_set_to_fog\": true");
+    }
+    if (write_bounds) {
+        fprintf(f, ",\n    \"bounds\": {\"min\": ");
+        cli_json_vec3(f, bmin);
+        fprintf(f, ", \"max\": ");
+        cli_json_vec3(f, bmax);
+        fprintf(f, "}");
+    }
+    fprintf(f, ",\n    \"params\": {\"density\": ");
+    cli_json_number(f, density);
+    fprintf(f, "}");
+    fprintf(f, ",\n    \"optics\": {\"absorption\": 0.05, \"scattering\": 1}\n  }]\n}\n");
 }
 
 int cmd_import(int argc, char **argv)
@@ -178,12 +231,22 @@ int cmd_import(int argc, char **argv)
                   grid_name ? "--grid" : "--level-set");
         return CLI_USAGE;
     }
+    int pattern = import_is_pattern(in);
+    if (pattern && !vdb) {
+        cli_error(verb, "%s: a numbered sequence is read from .vdb files", in);
+        return CLI_USAGE;
+    }
+    if (pattern && have_bounds) {
+        cli_error(verb, "%s: --bounds would stretch every frame into one box; a sequence's frames "
+                        "keep their own .vdb bounds", in);
+        return CLI_USAGE;
+    }
     struct stat st;
-    if (stat(in, &st) != 0) {
+    if (!pattern && stat(in, &st) != 0) {
         cli_error(verb, "%s: %s", in, strerror(errno));
         return CLI_USAGE;
     }
-    if (S_ISDIR(st.st_mode)) {
+    if (!pattern && S_ISDIR(st.st_mode)) {
         cli_error(verb, "%s: is a folder", in);
         return CLI_USAGE;
     }
@@ -217,12 +280,87 @@ int cmd_import(int argc, char **argv)
         return CLI_FAIL;
     }
     int rc = CLI_OK;
-    char *ref = NULL, *tmp = NULL;
+    char *ref = NULL, *probe_ref = NULL, *tmp = NULL, *check_tmp = NULL;
     FILE *f = NULL;
     wisp_grid *g = NULL;
     wisp_scene *check = NULL;
     wisp_vdb_read_options ro = {grid_name, level_set};
-    wisp_status s = df3 ? wisp_grid_read_df3(ctx, in, &g) : wisp_grid_read_vdb_grid(ctx, in, &ro, &g);
+    import_sequence seq = {0};
+    size_t empty_frames = 0;
+    const char *probe = in; /* the file read for the grid's size, and the check */
+    wisp_status s = WISP_STATUS_OK;
+    if (pattern) {
+        /* Every frame is read (a bad one exits 2 naming its file); the
+         * camera and the density frame the union of their bounds, so the
+         * whole sequence renders with one of each.  A frame whose grid has
+         * no active voxels (a simulation's first frames) is counted, not
+         * refused. */
+        int lr = import_sequence_list(in, &seq);
+        if (lr == -2) {
+            cli_error(verb, "%s: a sequence names its frames by one run of '#' in the file name", in);
+            rc = CLI_USAGE;
+            goto done;
+        }
+        if (lr == -1) {
+            cli_error(verb, "%s: cannot read its folder: %s", in, strerror(errno));
+            rc = CLI_USAGE;
+            goto done;
+        }
+        if (!seq.count) {
+            cli_error(verb, "%s: no file matches (the frames are the name with its '#' run replaced by "
+                            "the frame number, zero-padded to the run's width)", in);
+            rc = CLI_USAGE;
+            goto done;
+        }
+        const char *want = grid_name ? grid_name : "density";
+        for (size_t k = 0; k < seq.count; k++) {
+            const char *fp = seq.frames[k].path;
+            wisp_vdb_grid_info info[64];
+            size_t cnt = 0, named = 0, empty = 0;
+            if ((s = wisp_vdb_list_grids(ctx, fp, info, 64, &cnt))) {
+                rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);
+                goto done;
+            }
+            for (size_t j = 0; j < cnt && j < 64; j++)
+                if (!strcmp(info[j].name, want)) {
+                    named++;
+                    empty += info[j].empty != 0;
+                }
+            if (named == 1 && empty == 1) {
+                empty_frames++;
+                continue;
+            }
+            wisp_grid *gk = NULL;
+            if ((s = wisp_grid_read_vdb_grid(ctx, fp, &ro, &gk))) {
+                rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);
+                goto done;
+            }
+            double lo[3], hi[3];
+            wisp_grid_bounds(gk, lo, hi);
+            for (int a = 0; a < 3; a++) {
+                if (!g || lo[a] < bmin[a])
+                    bmin[a] = lo[a];
+                if (!g || hi[a] > bmax[a])
+                    bmax[a] = hi[a];
+            }
+            if (!g) {
+                g = gk;
+                probe = fp;
+            } else {
+                wisp_grid_destroy(gk);
+            }
+        }
+        if (!g) {
+            cli_error(verb, "%s: the grid '%s' has no active voxels in any of the %zu frames: nothing "
+                            "to frame the camera on",
+                      in, want, seq.count);
+            rc = CLI_USAGE;
+            goto done;
+        }
+        have_bounds = 1; /* the union; the scene itself leaves bounds to each frame */
+    } else {
+        s = df3 ? wisp_grid_read_df3(ctx, in, &g) : wisp_grid_read_vdb_grid(ctx, in, &ro, &g);
+    }
     if (s) {
         rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);
         goto done;
@@ -242,9 +380,24 @@ int cmd_import(int argc, char **argv)
             }
         }
     }
-    if (!(ref = grid_reference(in, out))) {
+    if (!(probe_ref = grid_reference(probe, out))) {
         cli_error(verb, "%s: cannot resolve the path of the grid or of the scene's folder: %s", out,
                   strerror(errno));
+        rc = CLI_FAIL;
+        goto done;
+    }
+    if (pattern) {
+        /* the frame's reference with the pattern's file name in place */
+        const char *slash = strrchr(probe_ref, '/'), *pslash = strrchr(in, '/');
+        size_t keep = slash ? (size_t)(slash - probe_ref) + 1 : 0;
+        const char *pname = pslash ? pslash + 1 : in;
+        size_t n = keep + strlen(pname) + 1;
+        if (!(ref = malloc(n))) {
+            rc = CLI_FAIL;
+            goto done;
+        }
+        snprintf(ref, n, "%.*s%s", (int)keep, probe_ref, pname);
+    } else if (!(ref = strdup(probe_ref))) {
         rc = CLI_FAIL;
         goto done;
     }
@@ -300,41 +453,16 @@ int cmd_import(int argc, char **argv)
         rc = CLI_FAIL;
         goto done;
     }
-    fprintf(f, "{\n  \"comment\": ");
-    char note[512];
-    snprintf(note, sizeof note, "made by wisp import from %s (%zux%zux%zu voxels)", in, d[0], d[1], d[2]);
-    cli_json_string(f, note);
-    fprintf(f, ",\n  \"camera\": {\"type\": \"perspective\", \"position\": ");
-    cli_json_vec3(f, pos);
-    fprintf(f, ", \"look_at\": ");
-    cli_json_vec3(f, c);
-    fprintf(f, ", \"up\": [0, 0, 1], \"fov\": 40},\n");
-    fprintf(f, "  \"image\": {\"width\": 640, \"height\": 360, \"spp\": 1},\n");
-    fprintf(f, "  \"background\": [0.62, 0.7, 0.8],\n");
-    fprintf(f, "  \"ambient\": [0.1, 0.1, 0.1],\n");
-    fprintf(f, "  \"lights\": [{\"type\": \"directional\", \"direction\": [1, 1, -1.5], \"color\": [1, 0.96, 0.9]}],\n");
-    fprintf(f, "  \"volumes\": [{\n    \"name\": ");
-    cli_json_string(f, name);
-    fprintf(f, ",\n    \"model\": \"grid\",\n    \"file\": ");
-    cli_json_string(f, ref);
-    if (vdb) {
-        /* always named: the scene says which grid it renders */
-        fprintf(f, ",\n    \"grid\": ");
-        cli_json_string(f, grid_name ? grid_name : "density");
-        if (level_set)
-            fprintf(f, ",\n    \"level_set_to_fog\": true");
-    }
-    fprintf(f, ",\n    \"bounds\": {\"min\": ");
-    cli_json_vec3(f, bmin);
-    fprintf(f, ", \"max\": ");
-    cli_json_vec3(f, bmax);
-    fprintf(f, "}");
-    if (have_density) {
-        fprintf(f, ",\n    \"params\": {\"density\": ");
-        cli_json_number(f, density);
-        fprintf(f, "}");
-    }
-    fprintf(f, ",\n    \"optics\": {\"absorption\": 0.05, \"scattering\": 1}\n  }]\n}\n");
+    char note[768];
+    if (seq.count)
+        snprintf(note, sizeof note,
+                 "made by wisp import from the sequence %s: frames %ld to %ld (%zu files, %zu with an "
+                 "empty grid); the camera and the density frame every frame's grid",
+                 in, seq.frames[0].number, seq.frames[seq.count - 1].number, seq.count, empty_frames);
+    else
+        snprintf(note, sizeof note, "made by wisp import from %s (%zux%zux%zu voxels)", in, d[0], d[1], d[2]);
+    emit_scene(f, note, pos, c, name, ref, vdb, grid_name, level_set, !pattern, bmin,
+               bmax, density);
     int werr = ferror(f) || fflush(f) || fsync(fileno(f));
     werr |= fclose(f);
     f = NULL;
@@ -344,8 +472,35 @@ int cmd_import(int argc, char **argv)
         goto done;
     }
     /* Read it back as any tool will; a failure here is a bad --name or a
-     * bug, never a half-valid file left behind. */
-    if ((s = wisp_scene_load(ctx, tmp, &check))) {
+     * bug, never a half-valid file left behind.  A sequence's scene is
+     * read back with its first non-empty frame in place of the pattern. */
+    if (pattern) {
+        size_t cl = strlen(out) + 16;
+        if (!(check_tmp = malloc(cl))) {
+            rc = CLI_FAIL;
+            goto done;
+        }
+        snprintf(check_tmp, cl, "%s.tmpXXXXXX", out);
+        int cfd = mkstemp(check_tmp);
+        FILE *cf = cfd >= 0 ? fdopen(cfd, "w") : NULL;
+        if (!cf) {
+            if (cfd >= 0)
+                close(cfd);
+            cli_error(verb, "%s: cannot write here: %s", out, strerror(errno));
+            free(check_tmp);
+            check_tmp = NULL;
+            rc = CLI_FAIL;
+            goto done;
+        }
+        emit_scene(cf, note, pos, c, name, probe_ref, vdb, grid_name, level_set, 0, bmin, bmax,
+                   density);
+        if (fclose(cf) != 0) {
+            cli_error(verb, "%s: write failed: %s", out, strerror(errno));
+            rc = CLI_FAIL;
+            goto done;
+        }
+    }
+    if ((s = wisp_scene_load(ctx, check_tmp ? check_tmp : tmp, &check))) {
         rc = cli_status_exit(verb, ctx, s);
         goto done;
     }
@@ -356,8 +511,19 @@ int cmd_import(int argc, char **argv)
     }
     free(tmp);
     tmp = NULL;
-    fprintf(stderr, "wisp import: %s (%zux%zux%zu) -> %s\n", in, d[0], d[1], d[2], out);
+    if (pattern)
+        fprintf(stderr, "wisp import: %s (frames %ld to %ld, %zu files, %zu with an empty grid) -> %s\n",
+                in, seq.frames[0].number, seq.frames[seq.count - 1].number, seq.count, empty_frames,
+                out);
+    else
+        fprintf(stderr, "wisp import: %s (%zux%zux%zu) -> %s\n", in, d[0], d[1], d[2], out);
 done:
+    if (check_tmp) {
+        unlink(check_tmp);
+        free(check_tmp);
+    }
+    import_sequence_free(&seq);
+    free(probe_ref);
     if (f)
         fclose(f);
     if (tmp) {
