@@ -17,7 +17,7 @@ bl_info = {
 
 import bpy
 
-from . import props, bake, handlers, ops, panel, export_pov  # binding loads via props
+from . import props, bake, handlers, ops, panel, export_pov, foreign  # binding loads via props
 
 _classes = ops.classes + export_pov.classes + panel.classes
 
@@ -26,6 +26,7 @@ def register():
     # Never fails because of the library: without it the property groups
     # carry no model parameters and the panel shows binding.error.
     props.register()
+    foreign.register()
     for cls in _classes:
         bpy.utils.register_class(cls)
     bpy.types.VIEW3D_MT_volume_add.append(panel.menu_add)
@@ -40,4 +41,5 @@ def unregister():
     bpy.types.VIEW3D_MT_volume_add.remove(panel.menu_add)
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)
+    foreign.unregister()
     props.unregister()

@@ -17,7 +17,7 @@ import time
 
 import bpy
 
-from . import binding, spec, vdb
+from . import binding, foreign, spec, vdb
 
 _lock = threading.Lock()
 _latest = {}       # object name -> newest generation requested
@@ -118,9 +118,12 @@ def _apply(name, gen, path, secs, err):
 def show(ob, path):
     """Points ob's Volume at path (a single file) and drops the old one."""
     vol = ob.data
+    if not foreign.owns_file(vol, bpy.context.scene):
+        return
     old = bpy.path.abspath(vol.filepath) if vol.filepath else ""
     vol.is_sequence = False
     vol.filepath = path
+    vol["wisp_file"] = path
     vol.grids.load()
     if old and old != path and os.path.basename(old).startswith(_prefix(ob)) and \
             os.path.exists(old):
@@ -154,6 +157,11 @@ def request(ob, props=None, scene=None):
     if not p.live_preview or p.use_sequence:
         return ""
     scene = scene or bpy.context.scene
+    if not foreign.owns_file(ob.data, scene):
+        # a Volume reading the user's own file: never repointed (foreign.py)
+        ob.wisp.bake_error = ("%s reads %s, a file wisp did not write: wisp never repoints it "
+                              "(render it through its wisp (grid) panel)" % (ob.name, ob.data.filepath))
+        return ob.wisp.bake_error
     name = ob.name
     with _lock:
         gen = _latest.get(name, 0) + 1

@@ -10,7 +10,7 @@ import time
 import bpy
 from bpy.props import IntProperty, StringProperty
 
-from . import bake, binding, material, scene_dict, spec
+from . import bake, binding, foreign, material, scene_dict, spec
 
 _ERRORS = (RuntimeError, ValueError, OSError)
 
@@ -192,8 +192,12 @@ def sequence_paths(context, ob, start, end):
 
 def point_at_sequence(ob, paths, start):
     vol = ob.data
+    if not foreign.owns_file(vol, bpy.context.scene):
+        raise RuntimeError("%s reads %s, a file wisp did not write: wisp never repoints it"
+                           % (ob.name, vol.filepath))
     ob.wisp.use_sequence = True
     vol.filepath = paths[0]
+    vol["wisp_file"] = paths[0]
     vol.is_sequence = len(paths) > 1
     if vol.is_sequence:
         vol.frame_start = start

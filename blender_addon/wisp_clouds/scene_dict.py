@@ -4,7 +4,7 @@ world space, for the preview render and the POV-Ray export."""
 
 import math
 
-from . import compat, spec
+from . import compat, foreign, spec
 
 
 def _v(x):
@@ -158,8 +158,10 @@ def scene_dict(scene, depsgraph=None, width=None, height=None, spp=1, sky_light=
     for ob in wisp_objects(scene):
         ev = ob.evaluated_get(depsgraph) if depsgraph is not None else ob
         vols.append(spec.volume_dict(ob, ev.wisp, world=True))
+    vols += foreign.volume_dicts(scene)  # the user's own .vdb and Mantaflow domains
     if not vols:
-        raise RuntimeError("the scene has no wisp volumes (Add > Volume > wisp Cloud)")
+        raise RuntimeError("the scene has no wisp volumes (Add > Volume > wisp Cloud, or "
+                           "Render with wisp in a Volume's or fluid domain's wisp (grid) panel)")
     sky = world_color(scene)
     d = {"camera": camera_dict(scene.camera, w, h),
          "image": {"width": w, "height": h, "spp": spp},
