@@ -18,7 +18,7 @@ bl_info = {
 
 import bpy
 
-from . import props, bake, handlers, ops, panel, export_pov, cluster  # binding loads via props
+from . import props, bake, handlers, ops, panel, export_pov, cluster, foreign  # binding loads via props
 from . import cloud_types
 
 _classes = ops.classes + cluster.classes + export_pov.classes + panel.classes + cloud_types.classes
@@ -28,6 +28,7 @@ def register():
     # Never fails because of the library: without it the property groups
     # carry no model parameters and the panel shows binding.error.
     props.register()
+    foreign.register()
     for cls in _classes:
         bpy.utils.register_class(cls)
     cloud_types.register()
@@ -44,4 +45,5 @@ def unregister():
     cloud_types.unregister()
     for cls in reversed(_classes):
         bpy.utils.unregister_class(cls)
+    foreign.unregister()
     props.unregister()

@@ -112,8 +112,10 @@ void scene_destroy(wisp_scene *scene)
 {
     if (!scene)
         return;
-    for (size_t i = 0; i < scene->volume_count; i++)
+    for (size_t i = 0; i < scene->volume_count; i++) {
         volume_destroy(scene->volumes[i].volume);
+        volume_destroy(scene->volumes[i].emission);
+    }
     free(scene->volumes);
     free(scene->lights);
     free(scene->solids);
