@@ -206,6 +206,13 @@ WISP_API size_t wisp_model_count(void);
  * NULL when i is out of range. */
 WISP_API const char *wisp_model_name(size_t i);
 WISP_API const char *wisp_model_help(size_t i);
+/* What model i takes, as WISP_MODEL_* flags; 0 when i is out of range. */
+enum {
+    WISP_MODEL_TAKES_PRIMITIVES = 1, /* wisp_volume_add_primitive, a scene's "shape" */
+    WISP_MODEL_TAKES_GRID = 2,       /* wisp_volume_set_grid and load_df3, a scene's "file" */
+    WISP_MODEL_CACHEABLE = 4         /* a render may bake it into a density cache */
+};
+WISP_API unsigned wisp_model_flags(size_t i);
 /* The number of parameters of a model; WISP_STATUS_INVALID_ARGUMENT for an
  * unknown model.  wisp_model_param_info copies row index (< count) of the
  * table; INVALID_ARGUMENT for an unknown model or index out of range.
@@ -251,7 +258,9 @@ WISP_API wisp_status wisp_phase_param_info(size_t index, size_t param, wisp_para
 WISP_API wisp_status wisp_phase_eval(size_t index, const double *params, size_t nparams,
                                      double alpha, double *k);
 
-/* Implicit macro-shape primitives (cloud model) and volume bounding shapes. */
+/* Implicit macro-shape primitives (cloud model) and volume bounding shapes.
+ * A primitive's type is its row in the primitive table
+ * (wisp_primitive_kind_*); the enum names the rows every build has. */
 typedef enum wisp_primitive_type {
     WISP_PRIM_SPHERE = 0,    /* center, radius */
     WISP_PRIM_ELLIPSOID = 1, /* center, radii */
@@ -269,6 +278,42 @@ typedef struct wisp_primitive {
     double rounding;
     double strength;
 } wisp_primitive;
+
+/* The primitive table: one row per kind, in the order of
+ * wisp_primitive_type.  Static, readable from any thread; none of these
+ * calls takes a context or sets a message. */
+typedef struct wisp_primitive_kind_info {
+    size_t size;       /* the caller sets sizeof(wisp_primitive_kind_info) */
+    const char *name;  /* "sphere": the scene file's "type", static */
+    const char *title; /* "Sphere", static */
+    const char *help;  /* one line, static */
+    size_t key_count;  /* its keys beside "type", read with wisp_primitive_get_key */
+} wisp_primitive_kind_info;
+
+/* One key of a kind: the scene file's key and the wisp_primitive field of
+ * the same name it fills. */
+typedef struct wisp_primitive_key_info {
+    size_t size;          /* the caller sets sizeof(wisp_primitive_key_info) */
+    const char *name;     /* "radius", static */
+    size_t components;    /* 1: a number (radius), 3: an [x, y, z] (center) */
+    double default_value; /* of each component, when the scene file leaves it out */
+    double min_value;     /* each component's range (-/+ infinity: none) */
+    double max_value;
+    int min_exclusive;    /* 1: min_value itself is refused (radius > 0) */
+    const char *unit;     /* "metres" or "", static */
+    const char *help;     /* one line, static */
+} wisp_primitive_key_info;
+
+WISP_API size_t wisp_primitive_kind_count(void);
+/* Row index (< wisp_primitive_kind_count()) into out; INVALID_ARGUMENT for
+ * an index out of range, NULL out, or out->size below this version's. */
+WISP_API wisp_status wisp_primitive_kind_get_info(size_t index, wisp_primitive_kind_info *out);
+/* Key key (< key_count) of kind index into out; INVALID_ARGUMENT as above.
+ * Rules across keys (a box's max above its min, rounding at most half its
+ * smallest side, a blob's strength not 0) are checked by
+ * wisp_volume_add_primitive. */
+WISP_API wisp_status wisp_primitive_get_key(size_t index, size_t key,
+                                            wisp_primitive_key_info *out);
 
 typedef enum wisp_bounds_shape {
     WISP_BOUNDS_BOX = 0,   /* the axis-aligned box min..max */

@@ -29,6 +29,26 @@ const char *wisp_model_help(size_t i)
     return m ? m->help : NULL;
 }
 
+unsigned wisp_model_flags(size_t i)
+{
+    const density_model *m = density_model_at(i);
+    return m ? m->flags : 0u;
+}
+
+/* "'cloud'" (or "'a', 'b'"): the models with every flag in flags, into buf. */
+static void list_models_with(unsigned flags, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < density_model_count(); i++) {
+        const density_model *m = density_model_at(i);
+        if (!density_model_has(m, flags) || used >= len)
+            continue;
+        int w = snprintf(buf + used, len - used, "%s'%s'", used ? ", " : "", m->name);
+        used += w > 0 ? (size_t)w : 0;
+    }
+}
+
 /* "uniform, gas, cloud, grid" into buf. */
 static void list_models(char *buf, size_t len)
 {
@@ -231,10 +251,13 @@ wisp_status wisp_volume_add_primitive(wisp_volume *v, const wisp_primitive *prim
         return s;
     if (!prim)
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "add_primitive: prim is NULL");
-    if (v->model != &density_cloud_model)
+    if (!density_model_has(v->model, DENSITY_TAKES_PRIMITIVES)) {
+        char which[128];
+        list_models_with(DENSITY_TAKES_PRIMITIVES, which, sizeof which);
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "model '%s' takes no shape primitives (only 'cloud' has a macro shape)",
-                         v->model->name);
+                         "model '%s' takes no shape primitives (only %s has a macro shape)",
+                         v->model->name, which);
+    }
     shape_prim sp;
     char err[256];
     if (!shape_prim_from_public(prim, &sp, err, sizeof err))
@@ -273,10 +296,13 @@ static void adopt_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz, float *d
 
 static wisp_status check_grid_model(const wisp_volume *v, const char *what)
 {
-    if (v->model != &density_grid_model)
+    if (!density_model_has(v->model, DENSITY_TAKES_GRID)) {
+        char which[128];
+        list_models_with(DENSITY_TAKES_GRID, which, sizeof which);
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: model '%s' takes no grid data (only 'grid' does)", what,
-                         v->model->name);
+                         "%s: model '%s' takes no grid data (only %s does)", what,
+                         v->model->name, which);
+    }
     return WISP_STATUS_OK;
 }
 
@@ -371,7 +397,7 @@ wisp_status wisp_volume_commit(wisp_volume *v)
      * come from a .vdb gets OpenVDB's sampler here, from the io layer;
      * the module is opened only then. */
     double sampling = 0.0;
-    if (v->model == &density_grid_model && !v->grid_sampler &&
+    if (density_model_has(v->model, DENSITY_TAKES_GRID) && !v->grid_sampler &&
         wisp_volume_get_param(v, "sampling", &sampling) == WISP_STATUS_OK && sampling == 2.0) {
         const vdb_module *m = vdb_module_get();
         v->grid_sampler = m ? m->sample : NULL;

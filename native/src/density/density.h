@@ -17,11 +17,33 @@
 
 #define DENSITY_MAX_PARAMS 32
 
+/* What a model takes and allows, read by the code outside the model files
+ * (the API, the scene reader, the density cache, the POV-Ray export)
+ * instead of asking which model a volume is.  The same bits as the public
+ * WISP_MODEL_* flags (wisp.h). */
+enum {
+    /* takes macro-shape primitives (wisp_volume_add_primitive, the scene's
+     * "shape"); without bounds the scene reader bounds the volume by their
+     * extent grown by the "displacement" parameter */
+    DENSITY_TAKES_PRIMITIVES = WISP_MODEL_TAKES_PRIMITIVES,
+    /* takes grid data (wisp_volume_set_grid, df3 and .vdb files, the
+     * scene's "file"); the density cache copies the grid itself */
+    DENSITY_TAKES_GRID = WISP_MODEL_TAKES_GRID,
+    /* the density cache may stand in for density(): the model's cacheable()
+     * says for which volumes (NULL: all); without the flag none is cached
+     * (the model is cheaper than the cache's trilinear read) */
+    DENSITY_CACHEABLE = WISP_MODEL_CACHEABLE,
+};
+
 typedef struct density_model {
     const char *name;
     const char *help;
     const wisp_param_info *params;
     size_t param_count;
+    unsigned flags; /* DENSITY_* above */
+    /* With DENSITY_CACHEABLE: whether this committed volume's cache reads
+     * as the model does (NULL: always). */
+    int (*cacheable)(const wisp_volume *v);
     /* Validates and precomputes into v->state; on error writes a message
      * (without the volume's name) into err and returns a status. */
     wisp_status (*commit)(wisp_volume *v, char *err, size_t errlen);
@@ -45,6 +67,11 @@ extern const density_model density_grid_model;
 const density_model *density_model_at(size_t i);
 size_t density_model_count(void);
 const density_model *density_model_find(const char *name);
+/* Whether the model has every flag in flags. */
+static inline int density_model_has(const density_model *m, unsigned flags)
+{
+    return m && (m->flags & flags) == flags;
+}
 /* Index of a parameter in a model's table, or -1. */
 int density_param_index(const density_model *m, const char *name);
 

@@ -180,13 +180,17 @@ static float cloud_smooth01_inverse(float e)
  * f <= th_lo.  If every f_j <= e and B <= e with (1 - e)^N = 1 - th', th'
  * a little below th_lo, then f <= th' < th_lo; B <= e holds where every
  * positive blob's term is <= e / (positive blob count).  So a primitive's
- * support need only be where its term exceeds that share:
- *   sphere, ellipsoid: r < 1 - SHAPE_SOFT_WIDTH x_e (x_e: smooth01(x_e) = e);
+ * support need only be where its term exceeds that share (x_e:
+ * smooth01(x_e) = e; an additive term's share is b = e / (positive blob
+ * count)), which each kind's core answers (shape.h; the formulas are in
+ * shape_<kind>.c):
+ *   sphere, ellipsoid: r < 1 - SHAPE_SOFT_WIDTH x_e;
  *   box: the box shrunk by SHAPE_SOFT_WIDTH h x_e (a rounded box's field is
  *        at most the sharp box's);
- *   blob: r^2 < 1 - (b / strength)^(1/3) with b the blob share (none at
- *        all when b >= strength: its term never exceeds its share).
- * (shape.c: the fields.)  th_lo = 0 leaves the supports whole. */
+ *   blob: r^2 < 1 - (b / strength)^(1/3) (none at all when b >= strength:
+ *        its term never exceeds its share);
+ *   a kind without a core: its whole box.
+ * th_lo = 0 leaves the supports whole. */
 static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
 {
     s->reaches = NULL;
@@ -210,7 +214,7 @@ static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
      * rounding of the fields. */
     size_t others = 0, blobs = 0;
     for (size_t i = 0; i < s->prim_count; i++) {
-        if (s->prims[i].type != WISP_PRIM_BLOB)
+        if (!s->prims[i].kind->term)
             others++;
         else if (s->prims[i].strength > 0.0f)
             blobs++;
@@ -222,30 +226,24 @@ static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
     const float k = 1.0f + CLOUD_REACH_SLACK;
     for (size_t i = 0; i < s->prim_count; i++) {
         const shape_prim *p = &s->prims[i];
-        if (p->type == WISP_PRIM_BLOB && p->strength < 0.0f)
+        if (!shape_prim_supports(p))
             continue;
-        vec3 lo = p->min, hi = p->max; /* the support's box */
-        float rho = 1.0f;              /* round kinds: the share of the radii */
-        if (p->type == WISP_PRIM_BOX) {
-            float d = SHAPE_SOFT_WIDTH * p->radius * x_e * (1.0f - CLOUD_REACH_SLACK);
-            lo = v3_add(lo, v3(d, d, d));
-            hi = v3_sub(hi, v3(d, d, d));
-        } else if (p->type == WISP_PRIM_BLOB) {
-            double b = e / (double)blobs;
-            if (b >= (double)p->strength)
-                continue; /* never above its share */
-            rho = (float)sqrt(1.0 - cbrt(b / (double)p->strength));
-        } else {
-            rho = 1.0f - SHAPE_SOFT_WIDTH * x_e;
-        }
+        /* The kind's core: where its term can exceed the budget. */
+        shape_core core = {p->min, p->max, 1.0f};
+        int form = p->kind->core ? p->kind->core(p, x_e, blobs ? e / (double)blobs : e,
+                                                 CLOUD_REACH_SLACK, &core)
+                                 : SHAPE_CORE_BOX;
+        if (form == SHAPE_CORE_NONE)
+            continue; /* never above its share */
+        vec3 lo = core.lo, hi = core.hi; /* the support's box */
         cloud_reach *c = &s->reaches[s->reach_count++];
         c->center = p->center;
         c->g = g;
-        if (p->type == WISP_PRIM_BOX) {
+        if (form == SHAPE_CORE_BOX) {
             c->inv_r = v3(0.0f, 0.0f, 0.0f);
         } else {
             /* radii rho r, grown by the slack: the box around them too */
-            vec3 r = v3_scale(p->radii, rho * k);
+            vec3 r = v3_scale(p->radii, core.rho * k);
             r = v3_min(r, v3_scale(p->radii, k));
             lo = v3_sub(p->center, r);
             hi = v3_add(p->center, r);
@@ -654,6 +652,7 @@ const density_model density_cloud_model = {
     .help = "Ebert's cumulus: implicit macro shape from primitives, displaced by noise, wispy",
     .params = cloud_params,
     .param_count = CP_COUNT,
+    .flags = DENSITY_TAKES_PRIMITIVES | DENSITY_CACHEABLE,
     .commit = cloud_commit,
     .release = cloud_release,
     .density = cloud_density,

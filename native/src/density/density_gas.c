@@ -229,6 +229,7 @@ const density_model density_gas_model = {
     .help = "Ebert's steam: turbulence to a power, sine veins, edge falloff, rising dissipation",
     .params = gas_params,
     .param_count = GP_COUNT,
+    .flags = DENSITY_CACHEABLE,
     .commit = gas_commit,
     .release = gas_release,
     .density = gas_density,

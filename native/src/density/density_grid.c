@@ -178,12 +178,27 @@ static float grid_max(const wisp_volume *v, aabb box, float t)
     return s->max_value * density_param(v, G_DENSITY);
 }
 
+/* The density cache reads a grid as the model does when the read is
+ * trilinear, a box (a sphere cut is the model's own business), and the
+ * values are ones the model would not sanitise after blending. */
+static int grid_cacheable(const wisp_volume *v)
+{
+    double mode = v->params[G_INTERPOLATE], mult = v->params[G_DENSITY];
+    if (mode < 0.5 || !(mult >= 0.0) || !isfinite(mult))
+        return 0;
+    if (v->bounds_shape != WISP_BOUNDS_BOX || !v->grid)
+        return 0;
+    return v->grid_dims[0] > 0 && v->grid_dims[1] > 0 && v->grid_dims[2] > 0;
+}
+
 const density_model density_grid_model = {
     .name = "grid",
     .help = "a dense grid, df3 or .vdb file mapped onto the bounds, sampled as POV-Ray 3.7 "
             "reads a df3 or as OpenVDB reads a .vdb",
     .params = grid_params,
     .param_count = G_COUNT,
+    .flags = DENSITY_TAKES_GRID | DENSITY_CACHEABLE,
+    .cacheable = grid_cacheable,
     .commit = grid_commit,
     .release = grid_release,
     .density = grid_density,

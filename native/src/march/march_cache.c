@@ -10,27 +10,10 @@
 #include "grid.h"
 
 
-/* A grid volume is cached when the float sampler reads it as the model
- * does: trilinear, a box (a sphere cut is the model's own business), and
- * values the model would not sanitise after blending. */
-static int grid_cacheable(const wisp_volume *v)
-{
-    double mode = 1.0, mult = 1.0;
-    if (wisp_volume_get_param(v, "interpolate", &mode) != WISP_STATUS_OK || mode < 0.5)
-        return 0;
-    if (wisp_volume_get_param(v, "density", &mult) != WISP_STATUS_OK || !(mult >= 0.0) ||
-        !isfinite(mult))
-        return 0;
-    if (v->bounds_shape != WISP_BOUNDS_BOX || !v->grid)
-        return 0;
-    return v->grid_dims[0] > 0 && v->grid_dims[1] > 0 && v->grid_dims[2] > 0;
-}
-
 int march_cache_wanted(const wisp_volume *v)
 {
-    if (v->model == &density_gas_model || v->model == &density_cloud_model)
-        return 1;
-    return v->model == &density_grid_model && grid_cacheable(v);
+    return density_model_has(v->model, DENSITY_CACHEABLE) &&
+           (!v->model->cacheable || v->model->cacheable(v));
 }
 
 /* Node count of an (a+p) x (b+p) x (c+p) grid, or 0 when above the cap. */
@@ -202,7 +185,7 @@ wisp_status march_cache_build(march_cache *c, const wisp_volume *v, int res, flo
     memset(c, 0, sizeof *c);
     if (!march_cache_wanted(v))
         return WISP_STATUS_OK;
-    wisp_status s = v->model == &density_grid_model
+    wisp_status s = density_model_has(v->model, DENSITY_TAKES_GRID)
                         ? build_grid(c, v)
                         : res < 1 ? WISP_STATUS_OK : build_procedural(c, v, res, t, progress, user);
     if (c->node && c->n[0] * c->n[1] * c->n[2] < 0x7fffffff) /* 32-bit gather offsets */

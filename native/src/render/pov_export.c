@@ -324,8 +324,7 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
 
 static int is_grid_model(const wisp_volume *v)
 {
-    const char *m = wisp_volume_model(v);
-    return m && !strcmp(m, "grid");
+    return density_model_has(v->model, DENSITY_TAKES_GRID);
 }
 
 /* Bakes (or samples) one volume, finds its scale and writes the staging df3. */

@@ -23,6 +23,7 @@
 #include "json_read.h"
 #include "scene.h"
 #include "scene_json.h"
+#include "shape.h"
 #include "view.h"
 
 #define IMAGE_MAX 16384
@@ -569,91 +570,71 @@ static wisp_status read_params(const json_reader *r, const cJSON *jp, const char
     return WISP_STATUS_OK;
 }
 
-/* Reads one primitive of a cloud's macro shape and grows *extent by where
- * its field reaches. */
+/* Reads one primitive of a cloud's macro shape, its keys as its kind's row
+ * names them (shape.h), and grows *extent by where its field reaches. */
 static wisp_status read_primitive(const json_reader *r, const cJSON *jp, const char *path, wisp_primitive *pr,
                                   aabb *extent)
 {
-    static const char *const types[] = {"sphere", "ellipsoid", "box", "blob"};
-    static const char *const ksphere[] = {"type", "center", "radius"};
-    static const char *const kellipsoid[] = {"type", "center", "radii"};
-    static const char *const kbox[] = {"type", "min", "max", "rounding"};
-    static const char *const kblob[] = {"type", "center", "radius", "strength"};
-    static const char *const *const kinds[] = {ksphere, kellipsoid, kbox, kblob};
-    static const size_t nkinds[] = {COUNT(ksphere), COUNT(kellipsoid), COUNT(kbox), COUNT(kblob)};
+    const char *types[16], *keys[SHAPE_MAX_KEYS + 1] = {"type"};
+    size_t ntypes = shape_kind_count < 16 ? shape_kind_count : 16;
+    for (size_t i = 0; i < ntypes; i++)
+        types[i] = shape_kinds[i]->name;
     char p[JR_PATH_MAX];
     if (!cJSON_IsObject(jp))
         return jr_type_error(r, path, "a primitive object {\"type\": ...}", jp);
     const cJSON *jt = jr_get(jp, "type");
-    if (!jt)
-        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path,
-                     "a primitive needs a \"type\": one of sphere, ellipsoid, box, blob");
+    if (!jt) {
+        char list[256];
+        jr_join(types, ntypes, list, sizeof list);
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "a primitive needs a \"type\": one of %s", list);
+    }
     int type;
     jr_path_key(p, path, "type");
-    wisp_status st = jr_enum_value(r, jt, p, types, COUNT(types), &type);
-    if (!st)
-        st = jr_check_object(r, jp, path, kinds[type], nkinds[type]);
+    wisp_status st = jr_enum_value(r, jt, p, types, ntypes, &type);
     if (st)
+        return st;
+    const shape_kind *kind = shape_kinds[type];
+    for (int i = 0; i < kind->nkeys; i++)
+        keys[i + 1] = kind->keys[i].name;
+    if ((st = jr_check_object(r, jp, path, keys, (size_t)kind->nkeys + 1)))
         return st;
     memset(pr, 0, sizeof *pr);
     pr->type = (wisp_primitive_type)type;
-    pr->radius = 1;
-    pr->radii[0] = pr->radii[1] = pr->radii[2] = 1;
-    pr->min[0] = pr->min[1] = pr->min[2] = -1;
-    pr->max[0] = pr->max[1] = pr->max[2] = 1;
-    pr->rounding = 0;
-    pr->strength = 1;
-    double lo[3], hi[3];
-    switch (pr->type) {
-    case WISP_PRIM_SPHERE:
-    case WISP_PRIM_BLOB:
-        st = jr_vecd(r, jp, path, "center", pr->center, NULL);
-        if (!st)
-            st = jr_double(r, jp, path, "radius", &pr->radius, (jr_range){0, JR_NUM_MAX, 1, 0, "metres"});
-        if (!st && pr->type == WISP_PRIM_BLOB)
-            st = jr_double(r, jp, path, "strength", &pr->strength, JR_ANY);
-        if (!st && pr->type == WISP_PRIM_BLOB && pr->strength == 0)
-            st = jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "a blob of strength 0 adds nothing");
-        for (int a = 0; a < 3; a++)
-            lo[a] = pr->center[a] - pr->radius, hi[a] = pr->center[a] + pr->radius;
-        break;
-    case WISP_PRIM_ELLIPSOID:
-        st = jr_vecd(r, jp, path, "center", pr->center, NULL);
-        if (!st)
-            st = jr_vecd(r, jp, path, "radii", pr->radii, NULL);
-        for (int a = 0; !st && a < 3; a++) {
-            jr_path_key(p, path, "radii");
+    for (int i = 0; !st && i < kind->nkeys; i++) {
+        const shape_key *k = &kind->keys[i];
+        double *dst = (double *)(void *)((char *)pr + k->offset);
+        for (int a = 0; a < k->components; a++)
+            dst[a] = k->def;
+        jr_range rg = {k->min, k->max < JR_NUM_MAX ? k->max : JR_NUM_MAX, k->min_open, 0,
+                       *k->unit ? k->unit : NULL};
+        if (k->min == -INFINITY && k->max == INFINITY)
+            rg = JR_ANY;
+        if (k->components == 1) {
+            st = jr_double(r, jp, path, k->name, dst, rg);
+            continue;
+        }
+        int given = 0;
+        st = jr_vecd(r, jp, path, k->name, dst, &given);
+        jr_path_key(p, path, k->name);
+        for (int a = 0; !st && given && a < 3 && !(k->min == -INFINITY && k->max == INFINITY); a++) {
             char q[JR_PATH_MAX];
             jr_path_index(q, p, (size_t)a);
-            st = jr_check_range(r, q, pr->radii[a], (jr_range){0, JR_NUM_MAX, 1, 0, "metres"});
+            st = jr_check_range(r, q, dst[a], rg);
         }
-        for (int a = 0; a < 3; a++)
-            lo[a] = pr->center[a] - pr->radii[a], hi[a] = pr->center[a] + pr->radii[a];
-        break;
-    case WISP_PRIM_BOX:
-        st = jr_vecd(r, jp, path, "min", pr->min, NULL);
-        if (!st)
-            st = jr_vecd(r, jp, path, "max", pr->max, NULL);
-        for (int a = 0; !st && a < 3; a++)
-            if (!(pr->min[a] < pr->max[a])) {
-                jr_path_key(p, path, "max");
-                st = jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, p, "%g is not above min %g on %c", pr->max[a],
-                           pr->min[a], "xyz"[a]);
-            }
-        if (!st) {
-            double half = INFINITY;
-            for (int a = 0; a < 3; a++)
-                if ((pr->max[a] - pr->min[a]) / 2 < half)
-                    half = (pr->max[a] - pr->min[a]) / 2;
-            st = jr_double(r, jp, path, "rounding", &pr->rounding,
-                           (jr_range){0, half, 0, 0, "metres, at most half the box's smallest side"});
-        }
-        for (int a = 0; a < 3; a++)
-            lo[a] = pr->min[a], hi[a] = pr->max[a];
-        break;
     }
     if (st)
         return st;
+    shape_prim sp;
+    char why[256] = "";
+    const char *key = NULL;
+    sp.kind = kind;
+    if (!kind->prepare(pr, &sp, why, sizeof why, &key)) {
+        if (key)
+            jr_path_key(p, path, key);
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, key ? p : path, "%s", why);
+    }
+    double lo[3], hi[3];
+    kind->extent(pr, lo, hi);
     aabb b = {v3_from_d(lo), v3_from_d(hi)};
     extent->min = v3_min(extent->min, b.min);
     extent->max = v3_max(extent->max, b.max);
@@ -887,9 +868,11 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     size_t nm = wisp_model_count();
     const char *models[16];
     int found = 0;
+    size_t model_index = 0;
     for (size_t i = 0; i < nm && i < 16; i++) {
         models[i] = wisp_model_name(i);
-        found |= !strcmp(models[i], model);
+        if (!found && !strcmp(models[i], model))
+            model_index = i, found = 1;
     }
     if (!found) {
         char sug[96], list[256];
@@ -901,7 +884,8 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
     if ((st = wisp_volume_create(s->ctx, model, &sv->volume)))
         return lib_fail(r, st, path);
     s->volume_count = index + 1; /* from here the scene owns the volume */
-    int is_cloud = !strcmp(model, "cloud"), is_grid = !strcmp(model, "grid");
+    const unsigned caps = wisp_model_flags(model_index);
+    int is_cloud = (caps & WISP_MODEL_TAKES_PRIMITIVES) != 0, is_grid = (caps & WISP_MODEL_TAKES_GRID) != 0;
 
     if (jr_get(jv, "params")) {
         jr_path_key(p, path, "params");

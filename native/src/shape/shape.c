@@ -1,172 +1,90 @@
-/* shape.c: layer 2, implicit macro shapes (Ebert 2003, Texturing and
- * Modeling ch. 9: a cloud is an implicit macro shape displaced by noise) and
- * the volume bounding shapes.
+/* shape.c: the table of primitive kinds and what every kind shares:
+ * checking a public primitive against its row's keys, the smooth union of
+ * a macro shape, and the volume bounding shapes.  The kinds are implicit
+ * macro shapes (Ebert 2003, Texturing and Modeling ch. 9: a cloud is an
+ * implicit macro shape displaced by noise), one file each
+ * (shape_sphere.c, shape_ellipsoid.c, shape_box.c, shape_blob.c).
  *
  * Every primitive's field is 1 deep inside and falls smoothly (a C1
- * smoothstep) to exactly 0 at its surface:
- * - sphere, ellipsoid: r = |(p - c) / radii| (1 on the surface);
- *   f = smoothstep(0, 1, (1 - r) / SHAPE_SOFT_WIDTH), so the soft rim is the
- *   outer SHAPE_SOFT_WIDTH of the radius along every ray from the centre.
- * - box, rounded box: d = signed distance to the (rounded) box, negative
- *   inside; f = smoothstep(0, 1, -d / (SHAPE_SOFT_WIDTH h)) with h half the
- *   smallest side, so the rim is SHAPE_SOFT_WIDTH of the half-size deep.
- * - blob: Wyvill's soft object (Wyvill, McPheeters, Wyvill 1986, in the
- *   simplified form Texturing and Modeling ch. 9 uses):
- *   strength (1 - r^2/R^2)^3 for r < R, else 0.  Blobs add (metaballs).
- * The union: blobs sum, clamped to [0, 1]; that sum and the other
- * primitives join by the algebraic sum 1 - prod(1 - f_i) (fuzzy OR), a
- * smooth maximum that is >= every term, is 0 only where every term is 0 and
- * 1 wherever any term is 1. */
+ * smoothstep) to exactly 0 at its surface.  The union: additive terms
+ * (blobs) sum, clamped to [0, 1]; that sum and the other primitives join by
+ * the algebraic sum 1 - prod(1 - f_i) (fuzzy OR), a smooth maximum that is
+ * >= every term, is 0 only where every term is 0 and 1 wherever any term
+ * is 1. */
 #include "shape.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
+/* One row per kind; the order is the public index (wisp_primitive_type,
+ * wisp_primitive_kind_*). */
+const shape_kind *const shape_kinds[] = {&shape_sphere, &shape_ellipsoid, &shape_box, &shape_blob};
+const size_t shape_kind_count = sizeof shape_kinds / sizeof shape_kinds[0];
 
-static float smooth01(float x)
+const shape_kind *shape_kind_find(const char *name)
 {
-    if (x <= 0.0f)
-        return 0.0f;
-    if (x >= 1.0f)
-        return 1.0f;
-    return x * x * (3.0f - 2.0f * x);
+    for (size_t i = 0; name && i < shape_kind_count; i++)
+        if (!strcmp(shape_kinds[i]->name, name))
+            return shape_kinds[i];
+    return NULL;
 }
 
-static int finite3(const double d[3])
+const shape_kind *shape_kind_at(wisp_primitive_type t)
 {
-    return isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]);
+    return (size_t)t < shape_kind_count ? shape_kinds[t] : NULL;
 }
 
-static const char *prim_name(wisp_primitive_type t)
+/* "> 0", "in [0, 2]", "" (any finite value) for a key's range. */
+static void range_text(const shape_key *k, char *buf, size_t len)
 {
-    switch (t) {
-    case WISP_PRIM_SPHERE: return "sphere";
-    case WISP_PRIM_ELLIPSOID: return "ellipsoid";
-    case WISP_PRIM_BOX: return "box";
-    case WISP_PRIM_BLOB: return "blob";
-    }
-    return "primitive";
+    if (k->min == -INFINITY && k->max == INFINITY)
+        snprintf(buf, len, "%s", "");
+    else if (k->max == INFINITY)
+        snprintf(buf, len, " and %s %g", k->min_open ? ">" : ">=", k->min);
+    else
+        snprintf(buf, len, " and in %c%g, %g]", k->min_open ? '(' : '[', k->min, k->max);
 }
 
 int shape_prim_from_public(const wisp_primitive *in, shape_prim *out, char *err, size_t errlen)
 {
     static const shape_prim zero;
     *out = zero;
+    const shape_kind *kind = shape_kind_at(in->type);
+    if (!kind) {
+        snprintf(err, errlen, "primitive: type %d is not a row of the primitive table (0..%zu)",
+                 (int)in->type, shape_kind_count - 1);
+        return 0;
+    }
+    for (int i = 0; i < kind->nkeys; i++) {
+        const shape_key *k = &kind->keys[i];
+        const double *v = (const double *)(const void *)((const char *)in + k->offset);
+        for (int a = 0; a < k->components; a++) {
+            double x = v[a];
+            if (isfinite(x) && (k->min_open ? x > k->min : x >= k->min) && x <= k->max)
+                continue;
+            char range[64], index[16] = "";
+            range_text(k, range, sizeof range);
+            if (k->components > 1)
+                snprintf(index, sizeof index, "[%d]", a);
+            snprintf(err, errlen, "%s: %s%s %g must be finite%s", kind->name, k->name, index, x,
+                     range);
+            return 0;
+        }
+    }
+    out->kind = kind;
     out->type = in->type;
-    const char *name = prim_name(in->type);
-    switch (in->type) {
-    case WISP_PRIM_SPHERE:
-    case WISP_PRIM_BLOB:
-        if (!finite3(in->center)) {
-            snprintf(err, errlen, "%s: center must be finite", name);
-            return 0;
-        }
-        if (!(isfinite(in->radius) && in->radius > 0.0)) {
-            snprintf(err, errlen, "%s: radius %g must be finite and > 0", name, in->radius);
-            return 0;
-        }
-        if (in->type == WISP_PRIM_BLOB && !(isfinite(in->strength) && in->strength != 0.0)) {
-            snprintf(err, errlen, "blob: strength %g must be finite and not 0", in->strength);
-            return 0;
-        }
-        out->center = v3_from_d(in->center);
-        out->radius = (float)in->radius;
-        out->radii = v3(out->radius, out->radius, out->radius);
-        out->strength = in->type == WISP_PRIM_BLOB ? (float)in->strength : 1.0f;
-        out->min = v3_sub(out->center, out->radii);
-        out->max = v3_add(out->center, out->radii);
-        return 1;
-    case WISP_PRIM_ELLIPSOID:
-        if (!finite3(in->center)) {
-            snprintf(err, errlen, "ellipsoid: center must be finite");
-            return 0;
-        }
-        for (int a = 0; a < 3; a++)
-            if (!(isfinite(in->radii[a]) && in->radii[a] > 0.0)) {
-                snprintf(err, errlen, "ellipsoid: radii[%d] %g must be finite and > 0", a,
-                         in->radii[a]);
-                return 0;
-            }
-        out->center = v3_from_d(in->center);
-        out->radii = v3_from_d(in->radii);
-        out->radius = fminf(out->radii.x, fminf(out->radii.y, out->radii.z));
-        out->strength = 1.0f;
-        out->min = v3_sub(out->center, out->radii);
-        out->max = v3_add(out->center, out->radii);
-        return 1;
-    case WISP_PRIM_BOX: {
-        if (!finite3(in->min) || !finite3(in->max)) {
-            snprintf(err, errlen, "box: min and max must be finite");
-            return 0;
-        }
-        for (int a = 0; a < 3; a++)
-            if (!(in->min[a] < in->max[a])) {
-                snprintf(err, errlen, "box: min[%d] %g must be below max[%d] %g", a, in->min[a],
-                         a, in->max[a]);
-                return 0;
-            }
-        out->min = v3_from_d(in->min);
-        out->max = v3_from_d(in->max);
-        out->center = v3_scale(v3_add(out->min, out->max), 0.5f);
-        out->radii = v3_scale(v3_sub(out->max, out->min), 0.5f);
-        out->radius = fminf(out->radii.x, fminf(out->radii.y, out->radii.z));
-        if (!(isfinite(in->rounding) && in->rounding >= 0.0 && in->rounding <= out->radius)) {
-            snprintf(err, errlen,
-                     "box: rounding %g must be in [0, %g] (half the smallest side)", in->rounding,
-                     (double)out->radius);
-            return 0;
-        }
-        out->rounding = (float)in->rounding;
-        out->strength = 1.0f;
-        return 1;
+    out->strength = 1.0f;
+    char why[200] = "";
+    const char *key = NULL;
+    if (!kind->prepare(in, out, why, sizeof why, &key)) {
+        snprintf(err, errlen, "%s: %s", kind->name, why);
+        return 0;
     }
-    }
-    snprintf(err, errlen, "primitive: type %d is not a wisp_primitive_type (0..3)", (int)in->type);
-    return 0;
+    return 1;
 }
 
-/* Signed distance to the box of half-size radii around center with edges
- * rounded by rounding (the box shrunk by rounding, then offset by it). */
-static float rounded_box_sdf(const shape_prim *s, vec3 p)
-{
-    vec3 q = v3_sub(v3(fabsf(p.x - s->center.x), fabsf(p.y - s->center.y),
-                       fabsf(p.z - s->center.z)),
-                    v3_sub(s->radii, v3(s->rounding, s->rounding, s->rounding)));
-    vec3 qp = v3_max(q, v3(0.0f, 0.0f, 0.0f));
-    float inside = fminf(fmaxf(q.x, fmaxf(q.y, q.z)), 0.0f);
-    return v3_len(qp) + inside - s->rounding;
-}
-
-/* The blob term without clamping (negative strength subtracts). */
-static float blob_term(const shape_prim *s, vec3 p)
-{
-    vec3 d = v3_sub(p, s->center);
-    float r2 = v3_dot(d, d) / (s->radius * s->radius);
-    if (r2 >= 1.0f)
-        return 0.0f;
-    float u = 1.0f - r2;
-    return s->strength * u * u * u;
-}
-
-float shape_prim_field(const shape_prim *s, vec3 p)
-{
-    switch (s->type) {
-    case WISP_PRIM_SPHERE:
-    case WISP_PRIM_ELLIPSOID: {
-        vec3 d = v3_sub(p, s->center);
-        vec3 n = v3(d.x / s->radii.x, d.y / s->radii.y, d.z / s->radii.z);
-        float r = v3_len(n);
-        return smooth01((1.0f - r) / SHAPE_SOFT_WIDTH);
-    }
-    case WISP_PRIM_BOX:
-        return smooth01(-rounded_box_sdf(s, p) / (SHAPE_SOFT_WIDTH * s->radius));
-    case WISP_PRIM_BLOB: {
-        float b = blob_term(s, p);
-        return b < 0.0f ? 0.0f : b > 1.0f ? 1.0f : b;
-    }
-    }
-    return 0.0f;
-}
+float shape_prim_field(const shape_prim *s, vec3 p) { return s->kind->field(s, p); }
 
 aabb shape_prim_bounds(const shape_prim *s)
 {
@@ -184,11 +102,11 @@ float shape_union_field(const shape_prim *prims, size_t n, vec3 p)
         if (p.x < s->min.x || p.y < s->min.y || p.z < s->min.z || p.x > s->max.x ||
             p.y > s->max.y || p.z > s->max.z)
             continue;
-        if (s->type == WISP_PRIM_BLOB) {
-            blobs += blob_term(s, p);
+        if (s->kind->term) {
+            blobs += s->kind->term(s, p);
             any_blob = 1;
         } else {
-            outside *= 1.0f - shape_prim_field(s, p);
+            outside *= 1.0f - s->kind->field(s, p);
         }
     }
     if (any_blob) {
@@ -204,8 +122,7 @@ aabb shape_union_bounds(const shape_prim *prims, size_t n)
     aabb b = {v3(INFINITY, INFINITY, INFINITY), v3(-INFINITY, -INFINITY, -INFINITY)};
     int any = 0;
     for (size_t i = 0; i < n; i++) {
-        /* A negative blob only carves: it adds no support. */
-        if (prims[i].type == WISP_PRIM_BLOB && prims[i].strength < 0.0f)
+        if (!shape_prim_supports(&prims[i]))
             continue;
         b.min = v3_min(b.min, prims[i].min);
         b.max = v3_max(b.max, prims[i].max);

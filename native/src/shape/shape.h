@@ -1,5 +1,5 @@
-/* shape.h: layer 2, implicit macro shapes for the cloud model and bounding
- * shapes for volumes.
+/* shape.h: implicit macro shapes for the cloud model, one table row per
+ * primitive kind, and bounding shapes for volumes.
  *
  * Every primitive defines a field f(p) in [0, 1]: 1 deep inside, falling
  * smoothly to 0 at and beyond its surface (a soft "inside-ness"), so that
@@ -15,22 +15,112 @@
 /* Depth of the soft rim as a fraction of the primitive's size (shape.c). */
 #define SHAPE_SOFT_WIDTH 0.3f
 
+struct shape_kind;
+
 typedef struct shape_prim {
-    wisp_primitive_type type;
-    vec3 center, radii, min, max; /* radii: sphere radius in all three */
+    const struct shape_kind *kind;
+    wisp_primitive_type type;     /* the kind's index in shape_kinds[] */
+    vec3 center, radii, min, max; /* radii: sphere radius in all three; min, max:
+                                     where the field is non-zero */
     float radius, rounding, strength;
 } shape_prim;
 
-/* From the public description; returns 0 (and writes why into err) if the
- * primitive is degenerate (radius <= 0, min >= max, NaN...). */
+/* One key of a primitive in a scene file: the wisp_primitive field of the
+ * same name it fills, with its default and range (per component). */
+typedef struct shape_key {
+    const char *name;   /* "center": the scene file's key and the field */
+    size_t offset;      /* offsetof(wisp_primitive, <field>) */
+    int components;     /* 1: a number, 3: an [x, y, z] vector */
+    double def;         /* each component's default */
+    double min, max;    /* each component's range */
+    int min_open;       /* 1: min itself is refused (a radius > 0) */
+    const char *unit;   /* what the range is in, for messages ("metres") */
+    const char *help;   /* one line */
+} shape_key;
+
+#define SHAPE_MAX_KEYS 6
+
+/* Where a primitive's field can exceed e = smooth01(x_e), for the cloud's
+ * conservative culling (density_cloud_cull.c): SHAPE_CORE_NONE nowhere,
+ * SHAPE_CORE_BOX inside [lo, hi], SHAPE_CORE_ROUND inside the ellipsoid of
+ * radii rho * radii about the centre. */
+enum { SHAPE_CORE_NONE, SHAPE_CORE_BOX, SHAPE_CORE_ROUND };
+typedef struct shape_core {
+    vec3 lo, hi; /* SHAPE_CORE_BOX */
+    float rho;   /* SHAPE_CORE_ROUND */
+} shape_core;
+
+/* One row of the primitive table: a kind in its own file (shape_<name>.c),
+ * listed once in shape_kinds[] (shape.c).  The scene reader takes its name
+ * and keys from the row, the API validates by it, the cloud model reads
+ * its field, the faces list it through wisp_primitive_kind_*. */
+typedef struct shape_kind {
+    const char *name;  /* the scene file's "type" */
+    const char *title; /* "Sphere" */
+    const char *help;  /* one line */
+    int nkeys;
+    shape_key keys[SHAPE_MAX_KEYS];
+    /* What the key ranges cannot check (one key against another), and the
+     * shape_prim of a primitive whose keys are in range: centre, radii,
+     * radius (the smallest half size), min and max (the box outside which
+     * the field is 0) and strength (1 unless the kind has one).  On error
+     * writes the message into err, *key the key it is about (NULL: the
+     * primitive as a whole), and returns 0. */
+    int (*prepare)(const wisp_primitive *in, shape_prim *out, char *err, size_t errlen,
+                   const char **key);
+    /* The box outside which the field is 0, in double from the public
+     * values (the scene reader bounds a volume by the union of these). */
+    void (*extent)(const wisp_primitive *in, double lo[3], double hi[3]);
+    /* The field at p, in [0, 1]. */
+    float (*field)(const shape_prim *s, vec3 p);
+    /* Optional: the kind's unclamped additive term (blobs).  The terms of
+     * every additive primitive sum, clamped to [0, 1], before joining the
+     * others; one of negative strength only carves (it adds no support). */
+    float (*term)(const shape_prim *s, vec3 p);
+    /* Optional: where the field (or, additive, the term) exceeds e =
+     * smooth01(x_e) (additive: the term's share of e, share), shrunk by at
+     * most the fraction slack for rounding; returns SHAPE_CORE_*.  NULL:
+     * the whole box min..max. */
+    int (*core)(const shape_prim *s, float x_e, double share, float slack, shape_core *out);
+} shape_kind;
+
+extern const shape_kind shape_sphere, shape_ellipsoid, shape_box, shape_blob;
+
+/* Every kind, in the order of wisp_primitive_type (the public index). */
+extern const shape_kind *const shape_kinds[];
+extern const size_t shape_kind_count;
+/* The kind called name, or NULL. */
+const shape_kind *shape_kind_find(const char *name);
+/* The kind of public type t, or NULL for a type beyond the table. */
+const shape_kind *shape_kind_at(wisp_primitive_type t);
+
+/* The smoothstep every kind's rim uses: 0 below 0, 1 above 1, 3x^2 - 2x^3
+ * between. */
+static inline float shape_smooth01(float x)
+{
+    if (x <= 0.0f)
+        return 0.0f;
+    if (x >= 1.0f)
+        return 1.0f;
+    return x * x * (3.0f - 2.0f * x);
+}
+
+/* The public primitive's key values (each component checked finite and in
+ * its range), then the kind's prepare; returns 0 (and writes why into err,
+ * "sphere: radius 0 must be finite and > 0") when the primitive is
+ * degenerate or its type is not a row. */
 int shape_prim_from_public(const wisp_primitive *in, shape_prim *out, char *err, size_t errlen);
 /* The primitive's field at p, in [0, 1]: 1 deep inside, smoothly to exactly
- * 0 at the surface; the soft rim is the outer 0.3 of the radius (sphere,
- * ellipsoid) or of the half smallest side (box).  A blob is its Wyvill term
- * strength (1 - r^2/R^2)^3 clamped to [0, 1].  shape.c gives the formulas. */
+ * 0 at the surface (each kind's file gives its formula). */
 float shape_prim_field(const shape_prim *s, vec3 p);
 /* Axis-aligned bounds of where the field is non-zero. */
 aabb shape_prim_bounds(const shape_prim *s);
+/* Whether the primitive adds support to a union (a negative additive term
+ * only carves). */
+static inline int shape_prim_supports(const shape_prim *s)
+{
+    return !(s->kind->term && s->strength < 0.0f);
+}
 
 /* The smooth union of n fields (blobs sum their strength-weighted terms,
  * other primitives join by a smooth maximum), clamped to [0, 1]. */
