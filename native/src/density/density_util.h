@@ -52,6 +52,27 @@ void density_turbulence_batch(const noise_tables *t, wisp_noise_basis b, size_t 
                               const float *x, const float *y, const float *z, float octaves,
                               float lacunarity, float gain, float *out);
 
+/* The noise rows the noise-driven models share, typed once: seed, basis,
+ * frequency, octaves, lacunarity and gain, as designated initialisers
+ * [P##SEED] ... [P##GAIN] of the model's enum prefix P.  thing names what
+ * the seed makes ("gas"), basis_default is the model's basis,
+ * octaves_what and rough say what the octaves sum and what a higher gain
+ * roughens. */
+#define DENSITY_NOISE_ROWS(P, thing, basis_default, basis_note, octaves_what, rough)            \
+    [P##SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",                            \
+                 "noise seed: each seed gives a different, reproducible " thing},               \
+    [P##BASIS] = {"basis", WISP_PARAM_INT, basis_default, 0.0, 4.0, "",                          \
+                  "noise basis: 0 improved Perlin, 1 Perlin 1985, 2 Ebert's 64^3 value "         \
+                  "lattice" basis_note ", 3 Worley F1, 4 Worley F2-F1"},                         \
+    [P##FREQUENCY] = {"frequency", WISP_PARAM_FLOAT, 2.0, 0.0, 1e4, "1/m",                       \
+                      "noise frequency: noise cells per metre in the first octave"},             \
+    [P##OCTAVES] = {"octaves", WISP_PARAM_FLOAT, 5.0, 1.0, 16.0, "",                             \
+                    octaves_what " octaves; a fractional last octave is blended in"},            \
+    [P##LACUNARITY] = {"lacunarity", WISP_PARAM_FLOAT, 2.0, 1.0, 8.0, "",                        \
+                       "frequency ratio between octaves"},                                       \
+    [P##GAIN] = {"gain", WISP_PARAM_FLOAT, 0.5, 0.05, 1.0, "",                                   \
+                 "amplitude ratio between octaves (higher: rougher " rough ")"}
+
 /* Points per chunk of the models' batch paths (stack arrays). */
 #define DENSITY_CHUNK 64
 
