@@ -104,6 +104,17 @@ class PhaseInfo_t(Structure):
                 ("pov_type", c_int), ("param_count", c_size_t)]
 
 
+class PrimitiveKindInfo_t(Structure):
+    _fields_ = [("size", c_size_t), ("name", c_char_p), ("title", c_char_p), ("help", c_char_p),
+                ("key_count", c_size_t)]
+
+
+class PrimitiveKeyInfo_t(Structure):
+    _fields_ = [("size", c_size_t), ("name", c_char_p), ("components", c_size_t),
+                ("default_value", c_double), ("min_value", c_double), ("max_value", c_double),
+                ("min_exclusive", c_int), ("unit", c_char_p), ("help", c_char_p)]
+
+
 class Primitive_t(Structure):
     _fields_ = [("type", c_int), ("center", c_double * 3), ("radius", c_double),
                 ("radii", c_double * 3), ("min", c_double * 3), ("max", c_double * 3),
@@ -168,6 +179,10 @@ _SIGNATURES = {
     "wisp_model_count": (c_size_t, []),
     "wisp_model_name": (c_char_p, [c_size_t]),
     "wisp_model_help": (c_char_p, [c_size_t]),
+    "wisp_model_flags": (ctypes.c_uint, [c_size_t]),
+    "wisp_primitive_kind_count": (c_size_t, []),
+    "wisp_primitive_kind_get_info": (ST, [c_size_t, POINTER(PrimitiveKindInfo_t)]),
+    "wisp_primitive_get_key": (ST, [c_size_t, c_size_t, POINTER(PrimitiveKeyInfo_t)]),
     "wisp_model_param_count": (ST, [c_char_p, POINTER(c_size_t)]),
     "wisp_model_param_info": (ST, [c_char_p, c_size_t, POINTER(ParamInfo_t)]),
     "wisp_phase_count": (c_size_t, []),

@@ -14,7 +14,11 @@ _TYPE_NAMES = {FLOAT: "float", INT: "int", BOOL: "bool"}
 ParamInfo = namedtuple("ParamInfo", "name type default min max unit help")
 ParamInfo.__doc__ = """One row of a model's table; type is "float", "int" or "bool"."""
 
-Model = namedtuple("Model", "name help params")
+Model = namedtuple("Model", "name help params flags", defaults=(frozenset(),))
+Model.__doc__ = """A model: name, help, parameter table and what it takes (flags, a subset
+of {"primitives", "grid", "cacheable"}: wisp_model_flags)."""
+
+_FLAG_NAMES = {1: "primitives", 2: "grid", 4: "cacheable"}
 
 
 def model_names():
@@ -43,5 +47,7 @@ def models():
     out = []
     for i in range(lib.wisp_model_count()):
         name = _lib.pystr(lib.wisp_model_name(i))
-        out.append(Model(name, _lib.pystr(lib.wisp_model_help(i)) or "", params(name)))
+        bits = lib.wisp_model_flags(i)
+        flags = frozenset(n for b, n in _FLAG_NAMES.items() if bits & b)
+        out.append(Model(name, _lib.pystr(lib.wisp_model_help(i)) or "", params(name), flags))
     return out

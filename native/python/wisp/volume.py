@@ -7,29 +7,31 @@ import numpy as np
 from . import _lib
 from ._handle import Handle
 from .context import default_context
+from .primitives import primitive_kind
 
-PRIMITIVES = {"sphere": 0, "ellipsoid": 1, "box": 2, "blob": 3}
 BOUNDS_SHAPES = {"box": 0, "sphere": 1}
 _FP = ctypes.POINTER(ctypes.c_float)
 
 
 def _primitive(p):
     """A wisp_primitive from a dict such as {"type": "sphere", "center":
-    [0, 0, 0], "radius": 1} (keys as the struct's fields)."""
+    [0, 0, 0], "radius": 1}: the keys of its kind's row in the primitive
+    table (primitive_kinds()), as in a scene file; missing keys take the
+    row's default."""
     s = _lib.Primitive_t()
-    kind = p.get("type", "sphere")
-    if kind not in PRIMITIVES:
-        raise ValueError("primitive type %r is not one of %s" % (kind, ", ".join(PRIMITIVES)))
-    s.type = PRIMITIVES[kind]
-    for k in ("center", "radii", "min", "max"):
-        if k in p:
-            setattr(s, k, _lib.D3(*[float(v) for v in p[k]]))
-    for k in ("radius", "rounding", "strength"):
-        if k in p:
-            setattr(s, k, float(p[k]))
-    unknown = set(p) - {"type", "center", "radii", "min", "max", "radius", "rounding", "strength"}
+    kind = primitive_kind(p.get("type", "sphere"))
+    s.type = kind.index
+    names = {k.name for k in kind.keys}
+    unknown = set(p) - names - {"type"}
     if unknown:
-        raise ValueError("primitive: unknown keys %s" % ", ".join(sorted(unknown)))
+        raise ValueError("primitive %s: unknown keys %s (its keys: %s)"
+                         % (kind.name, ", ".join(sorted(unknown)), ", ".join(sorted(names))))
+    for k in kind.keys:
+        v = p.get(k.name, [k.default] * k.components if k.components > 1 else k.default)
+        if k.components > 1:
+            setattr(s, k.name, _lib.D3(*[float(x) for x in v]))
+        else:
+            setattr(s, k.name, float(v))
     return s
 
 
