@@ -7,6 +7,10 @@
 #include "density.h"
 #include "density_util.h"
 
+/* One row per model, each defined in its own file (density_<name>.c);
+ * the order is the public index (wisp_model_name). */
+extern const density_model density_uniform_model, density_gas_model, density_cloud_model,
+    density_grid_model;
 static const density_model *const models[] = {
     &density_uniform_model,
     &density_gas_model,

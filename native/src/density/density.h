@@ -58,11 +58,6 @@ typedef struct density_model {
     float (*max_density)(const wisp_volume *v, aabb box, float t);
 } density_model;
 
-extern const density_model density_uniform_model;
-extern const density_model density_gas_model;
-extern const density_model density_cloud_model;
-extern const density_model density_grid_model;
-
 /* All models, in the order wisp_model_name() lists them. */
 const density_model *density_model_at(size_t i);
 size_t density_model_count(void);

@@ -629,6 +629,8 @@ static float cloud_max(const wisp_volume *v, aabb box, float t)
     return density_param(v, CP_DENSITY) * base_factor;
 }
 
+extern const density_model density_cloud_model;
+
 void density_cloud_set_tight(wisp_volume *v, int tight)
 {
     if (v->model == &density_cloud_model && v->state)

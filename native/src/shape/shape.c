@@ -17,8 +17,9 @@
 #include <stdio.h>
 #include <string.h>
 
-/* One row per kind; the order is the public index (wisp_primitive_type,
- * wisp_primitive_kind_*). */
+/* One row per kind, each defined in its own file (shape_<name>.c); the
+ * order is the public index (wisp_primitive_type, wisp_primitive_kind_*). */
+extern const shape_kind shape_sphere, shape_ellipsoid, shape_box, shape_blob;
 const shape_kind *const shape_kinds[] = {&shape_sphere, &shape_ellipsoid, &shape_box, &shape_blob};
 const size_t shape_kind_count = sizeof shape_kinds / sizeof shape_kinds[0];
 

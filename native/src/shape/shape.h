@@ -84,8 +84,6 @@ typedef struct shape_kind {
     int (*core)(const shape_prim *s, float x_e, double share, float slack, shape_core *out);
 } shape_kind;
 
-extern const shape_kind shape_sphere, shape_ellipsoid, shape_box, shape_blob;
-
 /* Every kind, in the order of wisp_primitive_type (the public index). */
 extern const shape_kind *const shape_kinds[];
 extern const size_t shape_kind_count;
