@@ -57,15 +57,8 @@ class WISP_PT_volume(bpy.types.Panel):
         if 0 <= p.active_shape < len(p.shapes):
             s = p.shapes[p.active_shape]
             box.prop(s, "type")
-            box.prop(s, "center")
-            if s.type in ("sphere", "blob"):
-                box.prop(s, "radius")
-            else:
-                box.prop(s, "radii")
-            if s.type == "blob":
-                box.prop(s, "strength")
-            if s.type == "box":
-                box.prop(s, "rounding")
+            for name in props.shape_fields(props.shape_kind(s.type)):
+                box.prop(s, name)
         box.prop(p, "use_child_empties")
         box.prop(p, "bounds_min")
         box.prop(p, "bounds_max")

@@ -77,15 +77,41 @@ def _build_model_classes():
         _model_classes.append(cls)
 
 
-SHAPE_TYPES = [("sphere", "Sphere", "centre and radius"),
-               ("ellipsoid", "Ellipsoid", "centre and three radii"),
-               ("blob", "Blob", "a metaball term: centre, radius, strength"),
-               ("box", "Box", "centre and half extents, rounded edges")]
+_shape_kinds = []
+
+
+def shape_kinds():
+    """The library's primitive table (wisp.primitive_kinds(), read once),
+    [] without the library."""
+    if not _shape_kinds and binding.available():
+        _shape_kinds.extend(binding.wisp.primitive_kinds())
+    return _shape_kinds
+
+
+def shape_kind(name):
+    """The row of primitive kind name, or None."""
+    for k in shape_kinds():
+        if k.name == name:
+            return k
+    return None
+
+
+def shape_fields(kind):
+    """The WISP_PG_shape properties that edit kind's keys, in the row's
+    order: a key is the property of its name, except that a box's corners
+    (min, max) are edited as a centre and half extents, which an object's
+    transform moves and scales as it does every other kind's."""
+    out = []
+    for key in kind.keys if kind else ():
+        names = ("center", "radii") if key.name in ("min", "max") else (key.name,)
+        out += [n for n in names if n not in out]
+    return out
 
 
 class WISP_PG_shape(PropertyGroup):
-    """One macro-shape primitive in the object's local space (metres)."""
-    type: EnumProperty(name="Type", items=SHAPE_TYPES, default="blob", update=_changed)
+    """One macro-shape primitive in the object's local space (metres); one
+    property per field of wisp_primitive.  type: an EnumProperty added at
+    register time from the library's primitive table."""
     center: FloatVectorProperty(name="Centre", size=3, subtype="TRANSLATION", update=_changed)
     radius: FloatProperty(name="Radius", default=1.0, min=1e-4, soft_max=20, unit="LENGTH",
                           update=_changed)
@@ -242,6 +268,10 @@ def register():
     WISP_PG_object.__annotations__["phase"] = EnumProperty(
         name="Phase", items=phases, default="hg" if "hg" in names else names[0],
         update=_optics_changed)
+    kinds = [(k.name, k.title, k.help) for k in shape_kinds()] or [("blob", "Blob", "")]
+    WISP_PG_shape.__annotations__["type"] = EnumProperty(
+        name="Type", items=kinds, default="blob" if any(k[0] == "blob" for k in kinds) else kinds[0][0],
+        update=_changed)
     for cls in _static:
         bpy.utils.register_class(cls)
     bpy.types.Object.wisp = PointerProperty(type=WISP_PG_object)
@@ -257,6 +287,7 @@ def unregister():
         WISP_PG_object.__annotations__.pop(model_group_name(cls.wisp_model), None)
         bpy.utils.unregister_class(cls)
     WISP_PG_object.__annotations__.pop("model", None)
+    WISP_PG_shape.__annotations__.pop("type", None)
     _model_classes.clear()
     for cls in reversed(_phase_classes):
         WISP_PG_object.__annotations__.pop(phase_group_name(cls.wisp_phase), None)

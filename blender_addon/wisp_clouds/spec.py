@@ -15,18 +15,24 @@ def _vec(v):
 def _shapes(ob, p):
     out = []
     for s in p.shapes:
-        c = _vec(s.center)
-        if s.type == "sphere":
-            out.append({"type": "sphere", "center": c, "radius": s.radius})
-        elif s.type == "ellipsoid":
-            out.append({"type": "ellipsoid", "center": c, "radii": _vec(s.radii)})
-        elif s.type == "blob":
-            out.append({"type": "blob", "center": c, "radius": s.radius,
-                        "strength": s.strength})
-        else:
-            r = _vec(s.radii)
-            out.append({"type": "box", "min": [c[i] - r[i] for i in range(3)],
-                        "max": [c[i] + r[i] for i in range(3)], "rounding": s.rounding})
+        # The keys of the kind's row, from the properties that edit them
+        # (props.shape_fields: a box's corners from its centre and half
+        # extents).
+        kind = _props.shape_kind(s.type)
+        if kind is None:
+            continue
+        c, r = _vec(s.center), _vec(s.radii)
+        d = {"type": s.type}
+        for key in kind.keys:
+            if key.name == "min":
+                d["min"] = [c[i] - r[i] for i in range(3)]
+            elif key.name == "max":
+                d["max"] = [c[i] + r[i] for i in range(3)]
+            elif key.components == 3:
+                d[key.name] = _vec(getattr(s, key.name))
+            else:
+                d[key.name] = getattr(s, key.name)
+        out.append(d)
     if p.use_child_empties:
         inv = ob.matrix_world.inverted()
         for ch in ob.children:
