@@ -110,7 +110,7 @@ static void fuzz_noise(reader *r)
             float one = wisp_noise_eval(nz, x[i], y[i], z[i]);
             FUZZ_ASSERT(memcmp(&one, &out[i], sizeof one) == 0);
             FUZZ_ASSERT(isfinite(one));
-            if (d.fractal == WISP_FRACTAL_TURBULENCE)
+            if (d.fractal == WISP_FRACTAL_TURBULENCE || d.fractal == WISP_FRACTAL_TURBULENCE_ROTATED)
                 FUZZ_ASSERT(one >= 0.0f);
         }
     }

@@ -143,8 +143,8 @@ static void check_noise(noise_tables *t, int simd, size_t n, const float *x, con
                 case 0: a[i] = noise_basis_eval(t, B, p); break;
                 case 1: a[i] = noise_fbm(t, B, p, oct, lac, gain); break;
                 case 2: a[i] = noise_turbulence(t, B, p, oct, lac, gain); break;
-                case 3: a[i] = density_fbm(t, B, p, oct, lac, gain); break;
-                default: a[i] = density_turbulence(t, B, p, oct, lac, gain); break;
+                case 3: a[i] = noise_fbm_rotated(t, B, p, oct, lac, gain); break;
+                default: a[i] = noise_turbulence_rotated(t, B, p, oct, lac, gain); break;
                 }
             }
             static const char *form_names[5] = {"basis", "noise_fbm", "noise_turbulence",
@@ -153,8 +153,8 @@ static void check_noise(noise_tables *t, int simd, size_t n, const float *x, con
             case 0: noise_basis_batch(t, B, n, x, y, z, b); break;
             case 1: noise_fbm_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
             case 2: noise_turbulence_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
-            case 3: density_fbm_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
-            default: density_turbulence_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
+            case 3: noise_fbm_rotated_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
+            default: noise_turbulence_rotated_batch(t, B, n, x, y, z, oct, lac, gain, b); break;
             }
             snprintf(what, sizeof what, "%s %s (%s)", basis_names[bi], form_names[form],
                      path_names[simd]);

@@ -111,7 +111,15 @@ typedef enum wisp_noise_basis {
 typedef enum wisp_noise_fractal {
     WISP_FRACTAL_NONE = 0,      /* the basis alone */
     WISP_FRACTAL_FBM = 1,       /* sum gain^i noise(lacunarity^i p) */
-    WISP_FRACTAL_TURBULENCE = 2 /* Perlin turbulence: sum gain^i |noise(lacunarity^i p)| */
+    WISP_FRACTAL_TURBULENCE = 2, /* Perlin turbulence: sum gain^i |noise(lacunarity^i p)| */
+    /* The density models' fractals: as FBM and TURBULENCE, but each
+     * octave's point is the last one scaled by lacunarity, turned by a fixed
+     * rotation and shifted, p_0 = R p + o, p_{i+1} = R (lacunarity p_i) + o,
+     * so lattice creases do not line up (docs/noise.md).  The "gas" and
+     * "cloud" models evaluate exactly these, bit for bit, at their noise
+     * coordinates (docs/models.md). */
+    WISP_FRACTAL_FBM_ROTATED = 3,
+    WISP_FRACTAL_TURBULENCE_ROTATED = 4
 } wisp_noise_fractal;
 
 typedef struct wisp_noise_desc {

@@ -9,7 +9,7 @@ from ._handle import Handle
 from .context import default_context
 
 BASES = {"improved": 0, "perlin1985": 1, "lattice": 2, "worley_f1": 3, "worley_f2f1": 4}
-FRACTALS = {"none": 0, "fbm": 1, "turbulence": 2}
+FRACTALS = {"none": 0, "fbm": 1, "turbulence": 2, "fbm_rotated": 3, "turbulence_rotated": 4}
 
 
 def _enum(table, v):

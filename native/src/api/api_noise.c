@@ -1,6 +1,7 @@
 /* api_noise.c: the API boundary for noise objects (wisp.h, "Noise").  It
  * validates the description and builds the per-seed tables once; evaluation
  * then only reads them, so a noise object may be used from many threads. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -37,10 +38,12 @@ static wisp_status noise_desc_check(wisp_context *ctx, const wisp_noise_desc *d)
     switch (d->fractal) {
     case WISP_FRACTAL_NONE:
     case WISP_FRACTAL_FBM:
-    case WISP_FRACTAL_TURBULENCE: break;
+    case WISP_FRACTAL_TURBULENCE:
+    case WISP_FRACTAL_FBM_ROTATED:
+    case WISP_FRACTAL_TURBULENCE_ROTATED: break;
     default:
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "noise desc: fractal: %d is not a wisp_noise_fractal (0..2)",
+                         "noise desc: fractal: %d is not a wisp_noise_fractal (0..4)",
                          (int)d->fractal);
     }
     if (!(d->octaves > 0.0f && d->octaves <= NOISE_MAX_OCTAVES))
@@ -79,11 +82,26 @@ wisp_status wisp_noise_create(wisp_context *ctx, const wisp_noise_desc *desc, wi
 
 void wisp_noise_destroy(wisp_noise *noise) { free(noise); }
 
+/* Extreme gains (valid, if absurd) overflow a sum: kept finite, as the
+ * unrotated sums keep theirs. */
+static float finite_sum(float s)
+{
+    if (!(fabsf(s) <= FLT_MAX))
+        s = isnan(s) ? 0.0f : copysignf(FLT_MAX, s);
+    return s;
+}
+
 float wisp_noise_eval(const wisp_noise *noise, float x, float y, float z)
 {
     if (!noise)
         return 0.0f;
     const wisp_noise_desc *d = &noise->desc;
+    if (d->fractal == WISP_FRACTAL_FBM_ROTATED || d->fractal == WISP_FRACTAL_TURBULENCE_ROTATED) {
+        /* non-finite coordinates read as 0 before the rotation mixes them */
+        vec3 p = v3(isfinite(x) ? x : 0.0f, isfinite(y) ? y : 0.0f, isfinite(z) ? z : 0.0f);
+        return finite_sum(noise_fractal_eval(&noise->tables, d->basis, d->fractal, p, d->octaves,
+                                             d->lacunarity, d->gain));
+    }
     return noise_fractal_eval(&noise->tables, d->basis, d->fractal, v3(x, y, z), d->octaves,
                               d->lacunarity, d->gain);
 }
@@ -107,6 +125,13 @@ void wisp_noise_eval_batch(const wisp_noise *noise, size_t n, const float *x, co
     case WISP_FRACTAL_TURBULENCE:
         noise_turbulence_batch(&noise->tables, d->basis, n, x, y, z, d->octaves, d->lacunarity,
                                d->gain, out);
+        return;
+    case WISP_FRACTAL_FBM_ROTATED:
+    case WISP_FRACTAL_TURBULENCE_ROTATED:
+        /* one point at a time: the same bits as wisp_noise_eval, with its
+         * handling of non-finite coordinates */
+        for (size_t i = 0; i < n; i++)
+            out[i] = wisp_noise_eval(noise, x[i], y[i], z[i]);
         return;
     case WISP_FRACTAL_NONE: break;
     }

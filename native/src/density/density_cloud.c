@@ -515,13 +515,13 @@ static float cloud_density(const wisp_volume *v, vec3 p, float t)
     const float oct = density_param(v, CP_OCTAVES), lac = density_param(v, CP_LACUNARITY),
                 gain = density_param(v, CP_GAIN);
     cloud_fbm_points(v, n, t, &dx, &dy, &dz);
-    if (!cloud_shape(v, s, p, density_fbm(&s->noise, s->basis, dx, oct, lac, gain),
-                     density_fbm(&s->noise, s->basis, dy, oct, lac, gain),
-                     density_fbm(&s->noise, s->basis, dz, oct, lac, gain), &S))
+    if (!cloud_shape(v, s, p, noise_fbm_rotated(&s->noise, s->basis, dx, oct, lac, gain),
+                     noise_fbm_rotated(&s->noise, s->basis, dy, oct, lac, gain),
+                     noise_fbm_rotated(&s->noise, s->basis, dz, oct, lac, gain), &S))
         return 0.0f;
     float turb = 0.0f;
     if (density_param(v, CP_WISPINESS) > 0.0f) /* the fourth fractal sum only when it is used */
-        turb = density_turbulence(&s->noise, s->basis, v3_scale(n, 2.0f), oct, lac, gain);
+        turb = noise_turbulence_rotated(&s->noise, s->basis, v3_scale(n, 2.0f), oct, lac, gain);
     return cloud_finish(v, s, S, base_factor, turb);
 }
 
@@ -562,7 +562,7 @@ static void cloud_density_batch(const wisp_volume *v, size_t n, const float *x, 
         if (k == 0)
             continue;
         for (int c = 0; c < 3; c++)
-            density_fbm_batch(&s->noise, s->basis, k, px[c], py[c], pz[c], oct, lac, gain, f[c]);
+            noise_fbm_rotated_batch(&s->noise, s->basis, k, px[c], py[c], pz[c], oct, lac, gain, f[c]);
         /* Keep the points inside the band, compacted in place (j2 <= j). */
         size_t k2 = 0;
         for (size_t j = 0; j < k; j++) {
@@ -581,7 +581,7 @@ static void cloud_density_batch(const wisp_volume *v, size_t n, const float *x, 
         }
         float *turb = f[0]; /* reused: the fBm values are consumed */
         if (wispy && k2 > 0)
-            density_turbulence_batch(&s->noise, s->basis, k2, nx, ny, nz, oct, lac, gain, turb);
+            noise_turbulence_rotated_batch(&s->noise, s->basis, k2, nx, ny, nz, oct, lac, gain, turb);
         for (size_t j = 0; j < k2; j++)
             out[idx[j]] = cloud_finish(v, s, S[j], base[j], wispy ? turb[j] : 0.0f);
     }

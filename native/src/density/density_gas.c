@@ -160,7 +160,7 @@ static float gas_density(const wisp_volume *v, vec3 p, float t)
     vec3 q, n;
     if (!gas_prepare(v, s, p, t, &q, &n))
         return 0.0f;
-    float turb = density_turbulence(&s->noise, s->basis, n, density_param(v, GP_OCTAVES),
+    float turb = noise_turbulence_rotated(&s->noise, s->basis, n, density_param(v, GP_OCTAVES),
                                     density_param(v, GP_LACUNARITY), density_param(v, GP_GAIN));
     return gas_finish(v, s, p, q.x, turb);
 }
@@ -193,7 +193,7 @@ static void gas_density_batch(const wisp_volume *v, size_t n, const float *x, co
         }
         if (k == 0)
             continue;
-        density_turbulence_batch(&s->noise, s->basis, k, nx, ny, nz, density_param(v, GP_OCTAVES),
+        noise_turbulence_rotated_batch(&s->noise, s->basis, k, nx, ny, nz, density_param(v, GP_OCTAVES),
                                  density_param(v, GP_LACUNARITY), density_param(v, GP_GAIN), turb);
         for (size_t j = 0; j < k; j++) {
             size_t i = idx[j];

@@ -26,32 +26,6 @@ static inline float density_smoothstep(float e0, float e1, float x)
  * turbulence never exceed it times the basis's largest |value| (1). */
 float density_octave_amplitude(float octaves, float gain);
 
-/* Fractal sums for the models, over noise.h's bases: as noise_fbm and
- * noise_turbulence (sum gain^i g(p_i), a fractional last octave weighted by
- * its fraction) except that each octave's point is the previous one scaled
- * by lacunarity, then turned by a fixed rotation and shifted:
- *   p_0 = R p + o,  p_{i+1} = R (lacunarity p_i) + o.
- * Lattice bases crease along their cell faces; with lacunarity 2 the faces
- * of every octave coincide and line up with the world axes, which shows as
- * a grid in renders and axis-aligned bakes.  The rotation (about the axis
- * (1, 2, 3)/sqrt(14) by 0.9 rad) spreads those creases out (Texturing and
- * Modeling ch. 16: rotate octaves to hide lattice artefacts). */
-float density_fbm(const noise_tables *t, wisp_noise_basis b, vec3 p, float octaves,
-                  float lacunarity, float gain);
-float density_turbulence(const noise_tables *t, wisp_noise_basis b, vec3 p, float octaves,
-                         float lacunarity, float gain);
-
-/* Batch forms of density_fbm and density_turbulence over n points
- * given as coordinate arrays: octave by octave over chunks of points, the
- * basis through noise_basis_batch's vectorised kernels; the same bits per
- * point as the single-point forms. */
-void density_fbm_batch(const noise_tables *t, wisp_noise_basis b, size_t n, const float *x,
-                       const float *y, const float *z, float octaves, float lacunarity,
-                       float gain, float *out);
-void density_turbulence_batch(const noise_tables *t, wisp_noise_basis b, size_t n,
-                              const float *x, const float *y, const float *z, float octaves,
-                              float lacunarity, float gain, float *out);
-
 /* The noise rows the noise-driven models share, typed once: seed, basis,
  * frequency, octaves, lacunarity and gain, as designated initialisers
  * [P##SEED] ... [P##GAIN] of the model's enum prefix P.  thing names what

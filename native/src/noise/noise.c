@@ -548,7 +548,8 @@ float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_f
 {
 #if NOISE_HAVE_AVX2
     /* fractal_k's fastest case first, one call level less on the hot path. */
-    if (b == WISP_NOISE_IMPROVED && f != WISP_FRACTAL_NONE && t->simd == NOISE_SIMD_AVX512) {
+    if (b == WISP_NOISE_IMPROVED && (f == WISP_FRACTAL_FBM || f == WISP_FRACTAL_TURBULENCE) &&
+        t->simd == NOISE_SIMD_AVX512) {
         int n = (int)octaves;
         float frac = octaves - (float)n;
         if (n + (frac > 0.0f) <= 8)
@@ -560,6 +561,9 @@ float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_f
     case WISP_FRACTAL_FBM: return fractal_k(t, b, 0, p.x, p.y, p.z, octaves, lacunarity, gain);
     case WISP_FRACTAL_TURBULENCE:
         return fractal_k(t, b, 1, p.x, p.y, p.z, octaves, lacunarity, gain);
+    case WISP_FRACTAL_FBM_ROTATED: return noise_fbm_rotated(t, b, p, octaves, lacunarity, gain);
+    case WISP_FRACTAL_TURBULENCE_ROTATED:
+        return noise_turbulence_rotated(t, b, p, octaves, lacunarity, gain);
     case WISP_FRACTAL_NONE: break;
     }
     return basis_k(t, b, p.x, p.y, p.z);

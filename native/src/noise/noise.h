@@ -72,6 +72,32 @@ void noise_turbulence_batch(const noise_tables *t, wisp_noise_basis b, size_t n,
 void noise_basis_batch(const noise_tables *t, wisp_noise_basis b, size_t n, const float *x,
                        const float *y, const float *z, float *out);
 
+/* Rotated fractal sums (noise_rotated.c), the models' noise: as noise_fbm
+ * and noise_turbulence (sum gain^i g(p_i), a fractional last octave
+ * weighted by its fraction) except that each octave's point is the
+ * previous one scaled by lacunarity, then turned by a fixed rotation and
+ * shifted:
+ *   p_0 = R p + o,  p_{i+1} = R (lacunarity p_i) + o.
+ * Lattice bases crease along their cell faces; with lacunarity 2 the faces
+ * of every octave coincide and line up with the world axes, which shows as
+ * a grid in renders and axis-aligned bakes.  The rotation (about the axis
+ * (1, 2, 3)/sqrt(14) by 0.9 rad) spreads those creases out (Texturing and
+ * Modeling ch. 16: rotate octaves to hide lattice artefacts).  No clamp:
+ * the models' ranges keep the sums finite (wisp_noise_eval clamps). */
+float noise_fbm_rotated(const noise_tables *t, wisp_noise_basis b, vec3 p, float octaves,
+                        float lacunarity, float gain);
+float noise_turbulence_rotated(const noise_tables *t, wisp_noise_basis b, vec3 p,
+                               float octaves, float lacunarity, float gain);
+/* Batch forms over n points as coordinate arrays: octave by octave over
+ * chunks of points, the basis through noise_basis_batch's vectorised
+ * kernels; the same bits per point as the single-point forms. */
+void noise_fbm_rotated_batch(const noise_tables *t, wisp_noise_basis b, size_t n,
+                             const float *x, const float *y, const float *z, float octaves,
+                             float lacunarity, float gain, float *out);
+void noise_turbulence_rotated_batch(const noise_tables *t, wisp_noise_basis b, size_t n,
+                                    const float *x, const float *y, const float *z,
+                                    float octaves, float lacunarity, float gain, float *out);
+
 /* The basis, fBm or turbulence as f selects; the same bits as
  * the specific functions above.  This is what wisp_noise_eval computes. */
 float noise_fractal_eval(const noise_tables *t, wisp_noise_basis b, wisp_noise_fractal f, vec3 p,
