@@ -44,6 +44,12 @@ def _table_property(p):
     if p.type == "bool":
         return BoolProperty(name=_label(p.name), description=desc, default=bool(p.default),
                             update=_changed)
+    if p.type == "enum":
+        # A menu of the row's names; the items' numbers are the values, so
+        # the stored integer is the parameter's.
+        items = [(c, c, "", i) for i, c in enumerate(p.choices)]
+        return EnumProperty(name=_label(p.name), description=desc, items=items,
+                            default=p.choices[int(p.default)], update=_changed)
     if p.type == "int":
         lo = int(max(p.min, -INT32_MAX - 1))
         hi = int(min(p.max, INT32_MAX))

@@ -54,8 +54,16 @@ def params_of(p):
     group = _props.model_params(p)
     if group is None:
         return {}
-    return {name: float(getattr(group, name)) if not isinstance(getattr(group, name), bool)
-            else (1.0 if getattr(group, name) else 0.0) for name in type(group).wisp_params}
+    out = {}
+    for name in type(group).wisp_params:
+        v = getattr(group, name)
+        if isinstance(v, bool):
+            out[name] = 1.0 if v else 0.0
+        elif isinstance(v, str):  # an enum row's menu: its value is the item's number
+            out[name] = float(group.bl_rna.properties[name].enum_items[v].value)
+        else:
+            out[name] = float(v)
+    return out
 
 
 def optics_of(p):

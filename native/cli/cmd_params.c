@@ -32,6 +32,7 @@ static const char *type_name(wisp_param_type t)
     case WISP_PARAM_FLOAT: return "float";
     case WISP_PARAM_INT: return "int";
     case WISP_PARAM_BOOL: return "bool";
+    case WISP_PARAM_ENUM: return "enum";
     }
     return "?";
 }
@@ -45,6 +46,18 @@ static void fmt_value(char *buf, size_t n, double v, wisp_param_type t)
         snprintf(buf, n, "%s", v < 0 ? "-inf" : "inf");
     else
         snprintf(buf, n, "%.10g", v);
+}
+
+/* The default; an enum row's as its name ("lattice"). */
+static void fmt_default(char *buf, size_t n, const char *model, size_t i, const wisp_param_info *p)
+{
+    const char *name = p->type == WISP_PARAM_ENUM && p->default_value >= 0
+                           ? wisp_model_param_choice(model, i, (size_t)p->default_value)
+                           : NULL;
+    if (name)
+        snprintf(buf, n, "%s", name);
+    else
+        fmt_value(buf, n, p->default_value, p->type);
 }
 
 static void print_table(const char *model, const char *help)
@@ -63,7 +76,7 @@ static void print_table(const char *model, const char *help)
         char b[3][40];
         if (wisp_model_param_info(model, i, &p))
             continue;
-        fmt_value(b[0], sizeof b[0], p.default_value, p.type);
+        fmt_default(b[0], sizeof b[0], model, i, &p);
         fmt_value(b[1], sizeof b[1], p.min_value, p.type == WISP_PARAM_BOOL ? WISP_PARAM_INT : p.type);
         fmt_value(b[2], sizeof b[2], p.max_value, p.type == WISP_PARAM_BOOL ? WISP_PARAM_INT : p.type);
         int l[6] = {(int)strlen(p.name), (int)strlen(type_name(p.type)), (int)strlen(b[0]),
@@ -79,7 +92,7 @@ static void print_table(const char *model, const char *help)
         char b[3][40];
         if (wisp_model_param_info(model, i, &p))
             continue;
-        fmt_value(b[0], sizeof b[0], p.default_value, p.type);
+        fmt_default(b[0], sizeof b[0], model, i, &p);
         fmt_value(b[1], sizeof b[1], p.min_value, p.type == WISP_PARAM_BOOL ? WISP_PARAM_INT : p.type);
         fmt_value(b[2], sizeof b[2], p.max_value, p.type == WISP_PARAM_BOOL ? WISP_PARAM_INT : p.type);
         printf("  %-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", w[0], p.name, w[1], type_name(p.type), w[2], b[0],
@@ -113,6 +126,15 @@ static void print_json_model(const char *model, const char *help)
         cli_json_string(stdout, p.unit ? p.unit : "");
         printf(", \"help\": ");
         cli_json_string(stdout, p.help ? p.help : "");
+        if (p.type == WISP_PARAM_ENUM) {
+            printf(", \"choices\": [");
+            const char *c;
+            for (size_t v = 0; (c = wisp_model_param_choice(model, i, v)); v++) {
+                printf("%s", v ? ", " : "");
+                cli_json_string(stdout, c);
+            }
+            putchar(']');
+        }
         putchar('}');
     }
     printf("]}");

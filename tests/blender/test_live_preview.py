@@ -45,6 +45,8 @@ T.check(vol.filepath == path_before_optics, "optics edits update the material, n
 # Defaults come from the library's table, not from Python.
 for info in binding.wisp.params("cloud"):
     v = getattr(ob.wisp.params_cloud, info.name)
+    if info.type == "enum":  # a menu: its item's number is the value
+        v = ob.wisp.params_cloud.bl_rna.properties[info.name].enum_items[v].value
     T.check(abs(float(v) - info.default) <= 1e-6 * max(1.0, abs(info.default)),
             "default of %s is the table's %g" % (info.name, info.default))
 rna = ob.wisp.params_cloud.bl_rna.properties["octaves"]

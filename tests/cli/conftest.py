@@ -63,6 +63,8 @@ def library():
     lib.wisp_model_help.argtypes = [ctypes.c_size_t]
     lib.wisp_model_param_count.argtypes = [ctypes.c_char_p, ctypes.POINTER(ctypes.c_size_t)]
     lib.wisp_model_param_info.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.POINTER(ParamInfo)]
+    lib.wisp_model_param_choice.restype = ctypes.c_char_p
+    lib.wisp_model_param_choice.argtypes = [ctypes.c_char_p, ctypes.c_size_t, ctypes.c_size_t]
     lib.wisp_version_string.restype = ctypes.c_char_p
     return lib
 
@@ -79,9 +81,14 @@ def model_tables():
         for k in range(n.value):
             p = ParamInfo()
             assert lib.wisp_model_param_info(name, k, ctypes.byref(p)) == 0
-            rows.append({"name": p.name.decode(), "type": ["float", "int", "bool"][p.type],
+            rows.append({"name": p.name.decode(), "type": ["float", "int", "bool", "enum"][p.type],
                          "default": p.default_value, "min": p.min_value, "max": p.max_value,
                          "unit": p.unit.decode(), "help": p.help.decode()})
+            if p.type == 3:  # WISP_PARAM_ENUM: the names of its values
+                choices = []
+                while lib.wisp_model_param_choice(name, k, len(choices)):
+                    choices.append(lib.wisp_model_param_choice(name, k, len(choices)).decode())
+                rows[-1]["choices"] = choices
         out[name.decode()] = (lib.wisp_model_help(i).decode(), rows)
     return out
 

@@ -50,6 +50,7 @@ EXPECT = {
     "sun_angle.json": "lights[0].angle: 200 must be less than 180",
     "ms_res.json": "march.multiple_scattering.res: 1 is below the minimum 2",
     "sky_light_type.json": "sky_light: expected true or false",
+    "basis_name.json": 'volumes[0].params.basis: unknown value "simplex"',
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

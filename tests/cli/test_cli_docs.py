@@ -65,6 +65,8 @@ def params_markdown():
         out.append("|---|---|---|---|---|---|---|")
         for p in m["params"]:
             d = ("true" if p["default"] else "false") if p["type"] == "bool" else "%.10g" % p["default"]
+            if p["type"] == "enum":
+                d = "`%s`" % p["choices"][int(p["default"])]
             out.append("| `%s` | %s | %s | %.10g | %.10g | %s | %s |" % (
                 p["name"], p["type"], d, p["min"], p["max"], p["unit"], p["help"]))
         out.append("")

@@ -31,6 +31,9 @@ def test_text_table_has_a_row_per_parameter_with_its_default():
             assert cells[0] == row["name"] and cells[1] == row["type"]
             if row["type"] == "bool":
                 assert cells[2] == ("true" if row["default"] else "false")
+            elif row["type"] == "enum":
+                assert len(row["choices"]) == row["max"] + 1
+                assert cells[2] == row["choices"][int(row["default"])]
             else:
                 # %.10g: within 1e-9 relative of the library's value.
                 assert abs(float(cells[2]) - row["default"]) <= 1e-9 * max(1.0, abs(row["default"]))

@@ -13,8 +13,9 @@ The words are:
     of each enumeration: jr_check_object and jr_enum read those tables);
   - every string that scene_json.c compares a key or value with by strcmp
     ("comment", "auto", "off");
-  - every model name and model parameter name, printed by WORDS_PROGRAM
-    (fuzz_scene_words, from the models' own parameter tables);
+  - every model name, model parameter name and enum value name, phase kind
+    and parameter, primitive kind and key, printed by WORDS_PROGRAM
+    (fuzz_scene_words, from the library's own tables);
   - the two df3 files that fuzz_scene's base folder holds (grid.df3, x.df3),
     and a few JSON tokens and edge numbers.
 --check compares the file with what would be written and exits 1 (with a

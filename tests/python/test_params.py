@@ -14,7 +14,9 @@ def test_tables_are_well_formed():
     for m in wisp.models():
         assert m.help
         for p in m.params:
-            assert p.type in ("float", "int", "bool")
+            assert p.type in ("float", "int", "bool", "enum")
+            # an enum row names every value 0..max, and only those
+            assert (len(p.choices) == p.max + 1 and p.min == 0) if p.type == "enum" else not p.choices
             assert p.min <= p.default <= p.max, p
             assert p.help, p
 

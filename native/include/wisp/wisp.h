@@ -192,7 +192,10 @@ WISP_API void wisp_texture_gardner(const wisp_gardner_desc *desc, float s, float
 typedef enum wisp_param_type {
     WISP_PARAM_FLOAT = 0,
     WISP_PARAM_INT = 1,
-    WISP_PARAM_BOOL = 2 /* 0 or 1 */
+    WISP_PARAM_BOOL = 2, /* 0 or 1 */
+    /* an integer 0..max_value, each value a name (wisp_model_param_choice):
+     * a scene file may give the name or the integer */
+    WISP_PARAM_ENUM = 3
 } wisp_param_type;
 
 /* One row of a model's parameter table.  Strings are static. */
@@ -228,6 +231,10 @@ WISP_API unsigned wisp_model_flags(size_t i);
 WISP_API wisp_status wisp_model_param_count(const char *model, size_t *count);
 WISP_API wisp_status wisp_model_param_info(const char *model, size_t index,
                                            wisp_param_info *out);
+/* The name of value of parameter index of model, a WISP_PARAM_ENUM row
+ * ("lattice" for the gas model's basis 2), static; NULL for an unknown
+ * model, index, a row of another type or a value beyond max_value. */
+WISP_API const char *wisp_model_param_choice(const char *model, size_t index, size_t value);
 
 /* ------------------------------------------------------------------------ */
 /* Phase functions                                                           */

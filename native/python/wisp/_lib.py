@@ -180,6 +180,7 @@ _SIGNATURES = {
     "wisp_model_name": (c_char_p, [c_size_t]),
     "wisp_model_help": (c_char_p, [c_size_t]),
     "wisp_model_flags": (ctypes.c_uint, [c_size_t]),
+    "wisp_model_param_choice": (c_char_p, [c_char_p, c_size_t, c_size_t]),
     "wisp_primitive_kind_count": (c_size_t, []),
     "wisp_primitive_kind_get_info": (ST, [c_size_t, POINTER(PrimitiveKindInfo_t)]),
     "wisp_primitive_get_key": (ST, [c_size_t, c_size_t, POINTER(PrimitiveKeyInfo_t)]),

@@ -8,11 +8,13 @@ from collections import namedtuple
 
 from . import _lib
 
-FLOAT, INT, BOOL = 0, 1, 2
-_TYPE_NAMES = {FLOAT: "float", INT: "int", BOOL: "bool"}
+FLOAT, INT, BOOL, ENUM = 0, 1, 2, 3
+_TYPE_NAMES = {FLOAT: "float", INT: "int", BOOL: "bool", ENUM: "enum"}
 
-ParamInfo = namedtuple("ParamInfo", "name type default min max unit help")
-ParamInfo.__doc__ = """One row of a model's table; type is "float", "int" or "bool"."""
+ParamInfo = namedtuple("ParamInfo", "name type default min max unit help choices",
+                       defaults=((),))
+ParamInfo.__doc__ = """One row of a model's table; type is "float", "int", "bool" or "enum"
+(an integer 0..max, each value named by choices, a tuple of names)."""
 
 Model = namedtuple("Model", "name help params flags", defaults=(frozenset(),))
 Model.__doc__ = """A model: name, help, parameter table and what it takes (flags, a subset
@@ -35,9 +37,16 @@ def params(model):
     info = _lib.ParamInfo_t()
     for i in range(n.value):
         lib.wisp_model_param_info(_lib.cstr(model), i, ctypes.byref(info))
+        choices = []
+        while info.type == ENUM:
+            c = lib.wisp_model_param_choice(_lib.cstr(model), i, len(choices))
+            if not c:
+                break
+            choices.append(_lib.pystr(c))
         out.append(ParamInfo(_lib.pystr(info.name), _TYPE_NAMES.get(info.type, "float"),
                              info.default_value, info.min_value, info.max_value,
-                             _lib.pystr(info.unit) or "", _lib.pystr(info.help) or ""))
+                             _lib.pystr(info.unit) or "", _lib.pystr(info.help) or "",
+                             tuple(choices)))
     return tuple(out)
 
 

@@ -29,6 +29,19 @@ const char *wisp_model_help(size_t i)
     return m ? m->help : NULL;
 }
 
+const char *wisp_model_param_choice(const char *model, size_t index, size_t value)
+{
+    const density_model *m = density_model_find(model);
+    if (!m || index >= m->param_count || m->params[index].type != WISP_PARAM_ENUM ||
+        !m->param_choices || !m->param_choices[index] || (double)value > m->params[index].max_value)
+        return NULL;
+    const char *const *names = m->param_choices[index];
+    for (size_t i = 0; names[i]; i++)
+        if (i == value)
+            return names[i];
+    return NULL;
+}
+
 unsigned wisp_model_flags(size_t i)
 {
     const density_model *m = density_model_at(i);
@@ -164,7 +177,7 @@ wisp_status wisp_volume_set_param(wisp_volume *v, const char *name, double value
     if (!isfinite(value))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s.%s: %g is not a finite number",
                          m->name, p->name, value);
-    if (p->type == WISP_PARAM_INT && value != floor(value))
+    if ((p->type == WISP_PARAM_INT || p->type == WISP_PARAM_ENUM) && value != floor(value))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s.%s: %.17g is not an integer",
                          m->name, p->name, value);
     if (p->type == WISP_PARAM_BOOL && value != 0.0 && value != 1.0)

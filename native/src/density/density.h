@@ -40,6 +40,9 @@ typedef struct density_model {
     const char *help;
     const wisp_param_info *params;
     size_t param_count;
+    /* Per parameter, NULL or (for a WISP_PARAM_ENUM row) the names of its
+     * values 0..max_value, NULL-terminated; NULL for none. */
+    const char *const *const *param_choices;
     unsigned flags; /* DENSITY_* above */
     /* With DENSITY_CACHEABLE: whether this committed volume's cache reads
      * as the model does (NULL: always). */

@@ -637,11 +637,14 @@ void density_cloud_set_tight(wisp_volume *v, int tight)
         ((cloud_state *)v->state)->tight = tight != 0;
 }
 
+static const char *const *const cloud_choices[CP_COUNT] = {DENSITY_NOISE_CHOICES(CP_)};
+
 const density_model density_cloud_model = {
     .name = "cloud",
     .help = "Ebert's cumulus: implicit macro shape from primitives, displaced by noise, wispy",
     .params = cloud_params,
     .param_count = CP_COUNT,
+    .param_choices = cloud_choices,
     .flags = DENSITY_TAKES_PRIMITIVES | DENSITY_CACHEABLE,
     .commit = cloud_commit,
     .release = cloud_release,

@@ -56,7 +56,7 @@ enum {
 static const wisp_param_info gas_params[GP_COUNT] = {
     [GP_DENSITY] = {"density", WISP_PARAM_FLOAT, 8.0, 0.0, 1e6, "1/m",
                     "overall density scale: the densest gas has this density"},
-    DENSITY_NOISE_ROWS(GP_, "gas", 2.0, " (thesis)", "turbulence", "gas"),
+    DENSITY_NOISE_ROWS(GP_, "gas", 2.0, ", thesis", "turbulence", "gas"),
     [GP_POWER] = {"power", WISP_PARAM_FLOAT, 3.0, 0.05, 20.0, "",
                   "exponent on the turbulence: higher gives thinner, more separated wisps"},
     [GP_VEIN_FREQUENCY] = {"vein_frequency", WISP_PARAM_FLOAT, 4.0, 0.0, 1e4, "rad/m",
@@ -212,11 +212,14 @@ static float gas_max(const wisp_volume *v, aabb box, float t)
     return density_param(v, GP_DENSITY); /* every factor is at most 1 */
 }
 
+static const char *const *const gas_choices[GP_COUNT] = {DENSITY_NOISE_CHOICES(GP_)};
+
 const density_model density_gas_model = {
     .name = "gas",
     .help = "Ebert's steam: turbulence to a power, sine veins, edge falloff, rising dissipation",
     .params = gas_params,
     .param_count = GP_COUNT,
+    .param_choices = gas_choices,
     .flags = DENSITY_CACHEABLE,
     .commit = gas_commit,
     .release = gas_release,

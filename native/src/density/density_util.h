@@ -35,9 +35,9 @@ float density_octave_amplitude(float octaves, float gain);
 #define DENSITY_NOISE_ROWS(P, thing, basis_default, basis_note, octaves_what, rough)            \
     [P##SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",                            \
                  "noise seed: each seed gives a different, reproducible " thing},               \
-    [P##BASIS] = {"basis", WISP_PARAM_INT, basis_default, 0.0, 4.0, "",                          \
-                  "noise basis: 0 improved Perlin, 1 Perlin 1985, 2 Ebert's 64^3 value "         \
-                  "lattice" basis_note ", 3 Worley F1, 4 Worley F2-F1"},                         \
+    [P##BASIS] = {"basis", WISP_PARAM_ENUM, basis_default, 0.0, 4.0, "",                         \
+                  "noise basis: improved (Perlin 2002), perlin1985, lattice (Ebert's 64^3 value "\
+                  "lattice" basis_note "), worley_f1, worley_f2f1 (Worley F1, F2-F1)"},          \
     [P##FREQUENCY] = {"frequency", WISP_PARAM_FLOAT, 2.0, 0.0, 1e4, "1/m",                       \
                       "noise frequency: noise cells per metre in the first octave"},             \
     [P##OCTAVES] = {"octaves", WISP_PARAM_FLOAT, 5.0, 1.0, 16.0, "",                             \
@@ -46,6 +46,10 @@ float density_octave_amplitude(float octaves, float gain);
                        "frequency ratio between octaves"},                                       \
     [P##GAIN] = {"gain", WISP_PARAM_FLOAT, 0.5, 0.05, 1.0, "",                                   \
                  "amplitude ratio between octaves (higher: rougher " rough ")"}
+
+/* The choices of DENSITY_NOISE_ROWS's enum row, for a model's
+ * param_choices: [P##BASIS] = the noise bases' names. */
+#define DENSITY_NOISE_CHOICES(P) [P##BASIS] = noise_basis_names
 
 /* Points per chunk of the models' batch paths (stack arrays). */
 #define DENSITY_CHUNK 64

@@ -526,6 +526,9 @@ float noise_lattice(const noise_tables *t, vec3 p) { return lattice_k(t, p.x, p.
 float noise_worley_f1(const noise_tables *t, vec3 p) { return worley_f1_k(t, p.x, p.y, p.z); }
 float noise_worley_f2f1(const noise_tables *t, vec3 p) { return worley_f2f1_k(t, p.x, p.y, p.z); }
 
+const char *const noise_basis_names[] = {"improved", "perlin1985", "lattice", "worley_f1",
+                                         "worley_f2f1", NULL};
+
 float noise_basis_eval(const noise_tables *t, wisp_noise_basis b, vec3 p)
 {
     return basis_k(t, b, p.x, p.y, p.z);

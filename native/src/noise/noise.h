@@ -52,6 +52,11 @@ float noise_lattice(const noise_tables *t, vec3 p);    /* Ebert value lattice, t
 float noise_worley_f1(const noise_tables *t, vec3 p);
 float noise_worley_f2f1(const noise_tables *t, vec3 p);
 
+/* The bases' names in wisp_noise_basis order ("improved", "perlin1985",
+ * "lattice", "worley_f1", "worley_f2f1"), NULL-terminated: the choices of
+ * the models' "basis" parameter. */
+extern const char *const noise_basis_names[];
+
 /* The basis selected by b. */
 float noise_basis_eval(const noise_tables *t, wisp_noise_basis b, vec3 p);
 

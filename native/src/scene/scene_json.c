@@ -547,8 +547,18 @@ static wisp_status read_params(const json_reader *r, const cJSON *jp, const char
                 val = c->valuedouble;
             else
                 return jr_type_error(r, p, "true or false", c);
+        } else if (pi->type == WISP_PARAM_ENUM && cJSON_IsString(c)) {
+            /* a name of the row's choices (the integers stay accepted) */
+            const char *choices[16];
+            size_t nc = 0;
+            while (nc < 16 && (choices[nc] = wisp_model_param_choice(model, k, nc)))
+                nc++;
+            int e = 0;
+            if ((st = jr_enum_value(r, c, p, choices, nc, &e)))
+                return st;
+            val = e;
         } else {
-            if (pi->type == WISP_PARAM_INT) {
+            if (pi->type == WISP_PARAM_INT || pi->type == WISP_PARAM_ENUM) {
                 if ((st = jr_number(r, c, p, &val)))
                     return st;
                 if (val != floor(val)) {
