@@ -190,13 +190,11 @@ class WISP_PG_object(PropertyGroup):
         description="also use child empties as blobs: position, and scale times display size "
                     "as radii")
     # Optics (ARCHITECTURE.md): sigma_t = d (A + S), sigma_s = d S, epsilon = d E.
-    absorption: FloatProperty(name="Absorption", default=0.05, min=0.0, soft_max=5.0,
-                              update=_optics_changed, description="A, per unit density")
+    # absorption and scattering (the scale): FloatProperties added at
+    # register time with the library's artist defaults (wisp.optics()).
     scattering_color: FloatVectorProperty(name="Scattering", size=3, subtype="COLOR",
                                           default=(1.0, 1.0, 1.0), min=0.0, soft_max=1.0,
                                           update=_optics_changed)
-    scattering: FloatProperty(name="Scattering scale", default=1.0, min=0.0, soft_max=10.0,
-                              update=_optics_changed, description="S = colour x scale, per unit density")
     emission_color: FloatVectorProperty(name="Emission", size=3, subtype="COLOR",
                                         default=(1.0, 0.6, 0.3), min=0.0, soft_max=1.0,
                                         update=_optics_changed)
@@ -271,9 +269,19 @@ def register():
     phases = [(c.wisp_phase, c.wisp_title, c.__doc__ or "") for c in _phase_classes] or \
         [("isotropic", "Isotropic", "")]
     names = [p[0] for p in phases]
+    artist = binding.wisp.default_phase(artist=True) if binding.available() else names[0]
     WISP_PG_object.__annotations__["phase"] = EnumProperty(
-        name="Phase", items=phases, default="hg" if "hg" in names else names[0],
+        name="Phase", items=phases, default=artist if artist in names else names[0],
         update=_optics_changed)
+    # The optics' starting values: the library's artist defaults.
+    # Without the library nothing renders: 0 then.
+    rows = {o.name: o.artist_default for o in binding.wisp.optics()} if binding.available() else {}
+    WISP_PG_object.__annotations__["absorption"] = FloatProperty(
+        name="Absorption", default=rows.get("absorption", 0.0), min=0.0, soft_max=5.0,
+        update=_optics_changed, description="A, per unit density")
+    WISP_PG_object.__annotations__["scattering"] = FloatProperty(
+        name="Scattering scale", default=rows.get("scattering", 0.0), min=0.0, soft_max=10.0,
+        update=_optics_changed, description="S = colour x scale, per unit density")
     kinds = [(k.name, k.title, k.help) for k in shape_kinds()] or [("blob", "Blob", "")]
     WISP_PG_shape.__annotations__["type"] = EnumProperty(
         name="Type", items=kinds, default="blob" if any(k[0] == "blob" for k in kinds) else kinds[0][0],

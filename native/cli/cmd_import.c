@@ -334,7 +334,17 @@ int cmd_import(int argc, char **argv)
         cli_json_number(f, density);
         fprintf(f, "}");
     }
-    fprintf(f, ",\n    \"optics\": {\"absorption\": 0.05, \"scattering\": 1}\n  }]\n}\n");
+    /* The library's optics defaults for the two keys a reader tunes first. */
+    fprintf(f, ",\n    \"optics\": {");
+    for (size_t i = 0, k = 0; i < wisp_optics_count(); i++) {
+        wisp_optics_info oi = {.size = sizeof oi};
+        if (wisp_optics_get_info(i, &oi) != WISP_STATUS_OK ||
+            (strcmp(oi.name, "absorption") && strcmp(oi.name, "scattering")))
+            continue;
+        fprintf(f, "%s\"%s\": ", k++ ? ", " : "", oi.name);
+        cli_json_number(f, oi.default_value);
+    }
+    fprintf(f, "}\n  }]\n}\n");
     int werr = ferror(f) || fflush(f) || fsync(fileno(f));
     werr |= fclose(f);
     f = NULL;

@@ -1,6 +1,8 @@
 """An enum parameter of a model's table (the noise basis) is a menu of the
 library's names in the panel, and the scene dict the add-on hands the
-library carries its integer, which reads as the name."""
+library carries its integer, which reads as the name.  A new volume's
+optics start at the library's artist defaults (wisp.optics(),
+wisp.default_phase(artist=True))."""
 import os
 import sys
 
@@ -24,4 +26,10 @@ T.check(group.basis == basis.choices[int(basis.default)], "its default is the ta
 group.basis = "worley_f1"
 d = spec.volume_dict(ob)
 T.check(d["params"]["basis"] == 3.0, "the scene dict carries its integer: %r" % d["params"]["basis"])
+artist = {o.name: o.artist_default for o in w.optics()}
+T.check(abs(ob.wisp.absorption - artist["absorption"]) < 1e-7 and
+        abs(ob.wisp.scattering - artist["scattering"]) < 1e-7,
+        "absorption %g and scattering %g are the library's artist defaults"
+        % (ob.wisp.absorption, ob.wisp.scattering))
+T.check(ob.wisp.phase == w.default_phase(artist=True), "the phase starts as %s" % ob.wisp.phase)
 T.done()

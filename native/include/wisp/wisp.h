@@ -273,6 +273,29 @@ WISP_API wisp_status wisp_phase_param_info(size_t index, size_t param, wisp_para
 WISP_API wisp_status wisp_phase_eval(size_t index, const double *params, size_t nparams,
                                      double alpha, double *k);
 
+/* The optics' defaults: one row per key of a volume's "optics" in a scene
+ * file (docs/scene-format.md), read by the faces instead of retyping them.
+ * default_value is what a scene file without the key gets (every channel);
+ * artist_default what the Blender panel starts a new volume with.  Static;
+ * no context. */
+typedef struct wisp_optics_info {
+    size_t size;           /* the caller sets sizeof(wisp_optics_info) */
+    const char *name;      /* "absorption", static */
+    double default_value;
+    double artist_default;
+    double min_value, max_value;
+    const char *unit, *help; /* static */
+} wisp_optics_info;
+
+WISP_API size_t wisp_optics_count(void);
+/* Row index (< wisp_optics_count()) into out; INVALID_ARGUMENT for an index
+ * out of range, NULL out or out->size below this version's. */
+WISP_API wisp_status wisp_optics_get_info(size_t index, wisp_optics_info *out);
+/* The phase function a volume without "phase" gets ("isotropic", artist 0)
+ * or the Blender panel starts with ("hg", artist 1): a wisp_phase_* name,
+ * with its parameters at the phase table's defaults.  Static. */
+WISP_API const char *wisp_optics_default_phase(int artist);
+
 /* Implicit macro-shape primitives (cloud model) and volume bounding shapes.
  * A primitive's type is its row in the primitive table
  * (wisp_primitive_kind_*); the enum names the rows every build has. */

@@ -18,6 +18,7 @@ from .context import Context, default_context
 from .params import ParamInfo, Model, models, model_names, params
 from .phases import Phase, phases, phase_eval, phase_mean_cosine
 from .noise import Noise, checker, gardner
+from .optics import OpticsInfo, optics, default_phase
 from .primitives import PrimitiveKey, PrimitiveKind, primitive_kinds, primitive_kind
 from .volume import Volume
 from .grid import Grid, bake, bake_grid, byte_size, has_openvdb, vdb_grids, voxel_centres
@@ -41,7 +42,7 @@ __all__ = [
     "__version__", "WispError", "LibraryNotFound", "load", "library_path", "version",
     "version_number", "Context", "default_context", "ParamInfo", "Model", "models",
     "model_names", "params", "Phase", "phases", "phase_eval",
-    "phase_mean_cosine", "PrimitiveKey", "PrimitiveKind", "primitive_kinds", "primitive_kind",
+    "phase_mean_cosine", "OpticsInfo", "optics", "default_phase", "PrimitiveKey", "PrimitiveKind", "primitive_kinds", "primitive_kind",
     "Noise", "checker", "gardner", "Volume", "Grid", "bake",
     "bake_grid", "byte_size", "has_openvdb", "vdb_grids", "voxel_centres", "Scene", "Image", "render",
     "render_image", "view_apply", "export_pov", "OK", "INVALID_ARGUMENT", "OUT_OF_MEMORY", "IO",

@@ -115,6 +115,12 @@ class PrimitiveKeyInfo_t(Structure):
                 ("min_exclusive", c_int), ("unit", c_char_p), ("help", c_char_p)]
 
 
+class OpticsInfo_t(Structure):
+    _fields_ = [("size", c_size_t), ("name", c_char_p), ("default_value", c_double),
+                ("artist_default", c_double), ("min_value", c_double), ("max_value", c_double),
+                ("unit", c_char_p), ("help", c_char_p)]
+
+
 class Primitive_t(Structure):
     _fields_ = [("type", c_int), ("center", c_double * 3), ("radius", c_double),
                 ("radii", c_double * 3), ("min", c_double * 3), ("max", c_double * 3),
@@ -181,6 +187,9 @@ _SIGNATURES = {
     "wisp_model_help": (c_char_p, [c_size_t]),
     "wisp_model_flags": (ctypes.c_uint, [c_size_t]),
     "wisp_model_param_choice": (c_char_p, [c_char_p, c_size_t, c_size_t]),
+    "wisp_optics_count": (c_size_t, []),
+    "wisp_optics_get_info": (ST, [c_size_t, POINTER(OpticsInfo_t)]),
+    "wisp_optics_default_phase": (c_char_p, [c_int]),
     "wisp_primitive_kind_count": (c_size_t, []),
     "wisp_primitive_kind_get_info": (ST, [c_size_t, POINTER(PrimitiveKindInfo_t)]),
     "wisp_primitive_get_key": (ST, [c_size_t, c_size_t, POINTER(PrimitiveKeyInfo_t)]),

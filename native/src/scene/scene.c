@@ -29,13 +29,15 @@ void scene_light_default(scene_light *l)
 
 void scene_optics_default(scene_optics *o)
 {
-    /* A white cloud: scattering-dominated, with a little absorption so that
-     * thick parts go grey as in the thesis's figures 4.2 and 4.3. */
-    o->absorption = v3(0.05f, 0.05f, 0.05f);
-    o->scattering = v3(1.0f, 1.0f, 1.0f);
-    o->emission = v3(0.0f, 0.0f, 0.0f);
-    o->extinction = 1.0f;
-    phase_init(&o->phase, phase_kinds[0]);
+    /* The rows of optics_table.c, grey. */
+    const scene_optics_row *r = scene_optics_rows;
+    float a = (float)r[SCENE_OPTICS_ABSORPTION].def, s = (float)r[SCENE_OPTICS_SCATTERING].def,
+          e = (float)r[SCENE_OPTICS_EMISSION].def;
+    o->absorption = v3(a, a, a);
+    o->scattering = v3(s, s, s);
+    o->emission = v3(e, e, e);
+    o->extinction = (float)r[SCENE_OPTICS_EXTINCTION].def;
+    phase_init(&o->phase, phase_kind_find(scene_optics_phase_default));
     phase_prepare(&o->phase);
 }
 

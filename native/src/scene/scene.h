@@ -74,6 +74,26 @@ typedef struct scene_optics {
     phase_fn phase;   /* prepared (phase.h) */
 } scene_optics;
 
+/* The optics' defaults, one row per key of a scene file's "optics"
+ * (optics_table.c): the scene file's default, the Blender panel's artist
+ * default, the range (each channel) and what it is. */
+enum {
+    SCENE_OPTICS_ABSORPTION,
+    SCENE_OPTICS_SCATTERING,
+    SCENE_OPTICS_EMISSION,
+    SCENE_OPTICS_EXTINCTION,
+    SCENE_OPTICS_COUNT
+};
+typedef struct scene_optics_row {
+    const char *name;
+    double def, artist, min, max;
+    const char *unit, *help;
+} scene_optics_row;
+extern const scene_optics_row scene_optics_rows[SCENE_OPTICS_COUNT];
+/* The phase kind a volume without "phase" gets ("isotropic"), and the
+ * panel's ("hg"). */
+extern const char *const scene_optics_phase_default, *const scene_optics_phase_artist;
+
 /* How a volume shadows solids (figure 3.4). */
 typedef enum volume_shadow { SHADOW_DENSITY = 0, SHADOW_BOUNDS = 1, SHADOW_NONE = 2 } volume_shadow;
 
