@@ -634,10 +634,9 @@ static wisp_status read_primitive(const json_reader *r, const cJSON *jp, const c
     }
     if (st)
         return st;
-    shape_prim sp;
+    shape_prim sp = {.kind = kind, .strength = 1.0f};
     char why[256] = "";
     const char *key = NULL;
-    sp.kind = kind;
     if (!kind->prepare(pr, &sp, why, sizeof why, &key)) {
         if (key)
             jr_path_key(p, path, key);
