@@ -1,6 +1,6 @@
 /* march.h: layer 5, ray marching through the scene's volumes.
  *
- * One camera ray at a time: march_ray() (the "exact" integrator, march.c)
+ * One camera ray at a time: march_ray() (the "exact" integrator, march_exact.c)
  * and march_ray_pov37() (POV-Ray 3.7.0.10 media method 3, march_pov37.c)
  * return the radiance arriving along the ray, including the solid it stops
  * at or the background.  Both share the optical model of ARCHITECTURE.md:
@@ -26,6 +26,7 @@
 #ifndef WISP_MARCH_H
 #define WISP_MARCH_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -212,5 +213,19 @@ void march_shadow_depth_pov37(const march_ctx *mc, march_scratch *sc, vec3 p, ve
  * shadowed by volumes (density: transmittance along the shadow ray;
  * bounds: a hard shadow of the bounding box; none). */
 vec3 march_shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit *hit, vec3 o, vec3 d);
+
+/* Steps in one segment at most: a guard against absurd step settings.
+ * 2^16 is 512 times finer than the auto step, and keeps one pixel to tens
+ * of milliseconds, which is what bounds how fast Ctrl-C takes effect. */
+#define MARCH_MAX_STEPS (1u << 16)
+
+/* Steps of about step in len: 1 to MARCH_MAX_STEPS, reckoned in float, as
+ * len / step may be inf or NaN (a point light 1e30 m away) and casting that
+ * to an integer is undefined. */
+static inline size_t march_step_count(float len, float step)
+{
+    float n = ceilf(len / step);
+    return n >= (float)MARCH_MAX_STEPS ? MARCH_MAX_STEPS : n >= 1.0f ? (size_t)n : 1;
+}
 
 #endif
