@@ -44,6 +44,12 @@ def _table_property(p):
     if p.type == "bool":
         return BoolProperty(name=_label(p.name), description=desc, default=bool(p.default),
                             update=_changed)
+    if p.type == "enum":
+        # A menu of the row's names; the items' numbers are the values, so
+        # the stored integer is the parameter's.
+        items = [(c, c, "", i) for i, c in enumerate(p.choices)]
+        return EnumProperty(name=_label(p.name), description=desc, items=items,
+                            default=p.choices[int(p.default)], update=_changed)
     if p.type == "int":
         lo = int(max(p.min, -INT32_MAX - 1))
         hi = int(min(p.max, INT32_MAX))
@@ -77,15 +83,41 @@ def _build_model_classes():
         _model_classes.append(cls)
 
 
-SHAPE_TYPES = [("sphere", "Sphere", "centre and radius"),
-               ("ellipsoid", "Ellipsoid", "centre and three radii"),
-               ("blob", "Blob", "a metaball term: centre, radius, strength"),
-               ("box", "Box", "centre and half extents, rounded edges")]
+_shape_kinds = []
+
+
+def shape_kinds():
+    """The library's primitive table (wisp.primitive_kinds(), read once),
+    [] without the library."""
+    if not _shape_kinds and binding.available():
+        _shape_kinds.extend(binding.wisp.primitive_kinds())
+    return _shape_kinds
+
+
+def shape_kind(name):
+    """The row of primitive kind name, or None."""
+    for k in shape_kinds():
+        if k.name == name:
+            return k
+    return None
+
+
+def shape_fields(kind):
+    """The WISP_PG_shape properties that edit kind's keys, in the row's
+    order: a key is the property of its name, except that a box's corners
+    (min, max) are edited as a centre and half extents, which an object's
+    transform moves and scales as it does every other kind's."""
+    out = []
+    for key in kind.keys if kind else ():
+        names = ("center", "radii") if key.name in ("min", "max") else (key.name,)
+        out += [n for n in names if n not in out]
+    return out
 
 
 class WISP_PG_shape(PropertyGroup):
-    """One macro-shape primitive in the object's local space (metres)."""
-    type: EnumProperty(name="Type", items=SHAPE_TYPES, default="blob", update=_changed)
+    """One macro-shape primitive in the object's local space (metres); one
+    property per field of wisp_primitive.  type: an EnumProperty added at
+    register time from the library's primitive table."""
     center: FloatVectorProperty(name="Centre", size=3, subtype="TRANSLATION", update=_changed)
     radius: FloatProperty(name="Radius", default=1.0, min=1e-4, soft_max=20, unit="LENGTH",
                           update=_changed)
@@ -158,13 +190,11 @@ class WISP_PG_object(PropertyGroup):
         description="also use child empties as blobs: position, and scale times display size "
                     "as radii")
     # Optics (ARCHITECTURE.md): sigma_t = d (A + S), sigma_s = d S, epsilon = d E.
-    absorption: FloatProperty(name="Absorption", default=0.05, min=0.0, soft_max=5.0,
-                              update=_optics_changed, description="A, per unit density")
+    # absorption and scattering (the scale): FloatProperties added at
+    # register time with the library's artist defaults (wisp.optics()).
     scattering_color: FloatVectorProperty(name="Scattering", size=3, subtype="COLOR",
                                           default=(1.0, 1.0, 1.0), min=0.0, soft_max=1.0,
                                           update=_optics_changed)
-    scattering: FloatProperty(name="Scattering scale", default=1.0, min=0.0, soft_max=10.0,
-                              update=_optics_changed, description="S = colour x scale, per unit density")
     emission_color: FloatVectorProperty(name="Emission", size=3, subtype="COLOR",
                                         default=(1.0, 0.6, 0.3), min=0.0, soft_max=1.0,
                                         update=_optics_changed)
@@ -239,9 +269,23 @@ def register():
     phases = [(c.wisp_phase, c.wisp_title, c.__doc__ or "") for c in _phase_classes] or \
         [("isotropic", "Isotropic", "")]
     names = [p[0] for p in phases]
+    artist = binding.wisp.default_phase(artist=True) if binding.available() else names[0]
     WISP_PG_object.__annotations__["phase"] = EnumProperty(
-        name="Phase", items=phases, default="hg" if "hg" in names else names[0],
+        name="Phase", items=phases, default=artist if artist in names else names[0],
         update=_optics_changed)
+    # The optics' starting values: the library's artist defaults.
+    # Without the library nothing renders: 0 then.
+    rows = {o.name: o.artist_default for o in binding.wisp.optics()} if binding.available() else {}
+    WISP_PG_object.__annotations__["absorption"] = FloatProperty(
+        name="Absorption", default=rows.get("absorption", 0.0), min=0.0, soft_max=5.0,
+        update=_optics_changed, description="A, per unit density")
+    WISP_PG_object.__annotations__["scattering"] = FloatProperty(
+        name="Scattering scale", default=rows.get("scattering", 0.0), min=0.0, soft_max=10.0,
+        update=_optics_changed, description="S = colour x scale, per unit density")
+    kinds = [(k.name, k.title, k.help) for k in shape_kinds()] or [("blob", "Blob", "")]
+    WISP_PG_shape.__annotations__["type"] = EnumProperty(
+        name="Type", items=kinds, default="blob" if any(k[0] == "blob" for k in kinds) else kinds[0][0],
+        update=_changed)
     for cls in _static:
         bpy.utils.register_class(cls)
     bpy.types.Object.wisp = PointerProperty(type=WISP_PG_object)
@@ -257,6 +301,7 @@ def unregister():
         WISP_PG_object.__annotations__.pop(model_group_name(cls.wisp_model), None)
         bpy.utils.unregister_class(cls)
     WISP_PG_object.__annotations__.pop("model", None)
+    WISP_PG_shape.__annotations__.pop("type", None)
     _model_classes.clear()
     for cls in reversed(_phase_classes):
         WISP_PG_object.__annotations__.pop(phase_group_name(cls.wisp_phase), None)

@@ -156,7 +156,17 @@ static void emit_scene(FILE *f, const char *note, const double pos[3], const dou
     fprintf(f, ",\n    \"params\": {\"density\": ");
     cli_json_number(f, density);
     fprintf(f, "}");
-    fprintf(f, ",\n    \"optics\": {\"absorption\": 0.05, \"scattering\": 1}\n  }]\n}\n");
+    /* The library's optics defaults for the two keys a reader tunes first. */
+    fprintf(f, ",\n    \"optics\": {");
+    for (size_t i = 0, k = 0; i < wisp_optics_count(); i++) {
+        wisp_optics_info oi = {.size = sizeof oi};
+        if (wisp_optics_get_info(i, &oi) != WISP_STATUS_OK ||
+            (strcmp(oi.name, "absorption") && strcmp(oi.name, "scattering")))
+            continue;
+        fprintf(f, "%s\"%s\": ", k++ ? ", " : "", oi.name);
+        cli_json_number(f, oi.default_value);
+    }
+    fprintf(f, "}\n  }]\n}\n");
 }
 
 int cmd_import(int argc, char **argv)

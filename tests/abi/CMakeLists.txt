@@ -29,3 +29,11 @@ add_test(NAME abi.version
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_version.py
           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
 set_tests_properties(abi.version PROPERTIES LABELS unit)
+# Adding a phase function, a primitive kind and a density model is one file
+# plus one row each: docs/architecture.md's three examples in a scratch copy
+# of the source, built (library and command only) and rendered (about 40 s
+# on two cores).
+add_test(NAME abi.toy_kinds
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/toy_kinds.py ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/toy_kinds)
+set_tests_properties(abi.toy_kinds PROPERTIES LABELS unit TIMEOUT 300)

@@ -90,6 +90,7 @@ EXPECT = {
         'volumes[0].emission_grid.temperature: "temperature" belongs to the blackbody mode',
     "emission_grid_intensity.json": "volumes[0].emission_grid.intensity: 2 is above the maximum 1",
     "emission_grid_negative_color.json": "volumes[0].emission_grid.color[1]: -0.5 is negative",
+    "basis_name.json": 'volumes[0].params.basis: unknown value "simplex"',
 }
 # The image limit is checked against WISP_MAX_ALLOC (else physical memory):
 # set it so that huge_image.json fails the same way on every machine.

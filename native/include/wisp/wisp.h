@@ -124,7 +124,15 @@ typedef enum wisp_noise_basis {
 typedef enum wisp_noise_fractal {
     WISP_FRACTAL_NONE = 0,      /* the basis alone */
     WISP_FRACTAL_FBM = 1,       /* sum gain^i noise(lacunarity^i p) */
-    WISP_FRACTAL_TURBULENCE = 2 /* Perlin turbulence: sum gain^i |noise(lacunarity^i p)| */
+    WISP_FRACTAL_TURBULENCE = 2, /* Perlin turbulence: sum gain^i |noise(lacunarity^i p)| */
+    /* The density models' fractals: as FBM and TURBULENCE, but each
+     * octave's point is the last one scaled by lacunarity, turned by a fixed
+     * rotation and shifted, p_0 = R p + o, p_{i+1} = R (lacunarity p_i) + o,
+     * so lattice creases do not line up (docs/noise.md).  The "gas" and
+     * "cloud" models evaluate exactly these, bit for bit, at their noise
+     * coordinates (docs/models.md). */
+    WISP_FRACTAL_FBM_ROTATED = 3,
+    WISP_FRACTAL_TURBULENCE_ROTATED = 4
 } wisp_noise_fractal;
 
 typedef struct wisp_noise_desc {
@@ -210,7 +218,10 @@ WISP_API void wisp_texture_gardner(const wisp_gardner_desc *desc, float s, float
 typedef enum wisp_param_type {
     WISP_PARAM_FLOAT = 0,
     WISP_PARAM_INT = 1,
-    WISP_PARAM_BOOL = 2 /* 0 or 1 */
+    WISP_PARAM_BOOL = 2, /* 0 or 1 */
+    /* an integer 0..max_value, each value a name (wisp_model_param_choice):
+     * a scene file may give the name or the integer */
+    WISP_PARAM_ENUM = 3
 } wisp_param_type;
 
 /* One row of a model's parameter table.  Strings are static. */
@@ -232,6 +243,15 @@ WISP_API size_t wisp_model_count(void);
  * NULL when i is out of range. */
 WISP_API const char *wisp_model_name(size_t i);
 WISP_API const char *wisp_model_help(size_t i);
+/* What model i takes, as WISP_MODEL_* flags; 0 when i is out of range. */
+enum {
+    WISP_MODEL_TAKES_PRIMITIVES = 1, /* wisp_volume_add_primitive, a scene's "shape" */
+    WISP_MODEL_TAKES_GRID = 2,       /* wisp_volume_set_grid and load_df3, a scene's "file" */
+    WISP_MODEL_CACHEABLE = 4,        /* a render may bake it into a density cache */
+    WISP_MODEL_TAKES_MAP = 8         /* wisp_volume_set_grid with a 2-D map (nz 1), a scene's
+                                      * "weather_map": the cloud layer's coverage */
+};
+WISP_API unsigned wisp_model_flags(size_t i);
 /* The number of parameters of a model; WISP_STATUS_INVALID_ARGUMENT for an
  * unknown model.  wisp_model_param_info copies row index (< count) of the
  * table; INVALID_ARGUMENT for an unknown model or index out of range.
@@ -239,6 +259,10 @@ WISP_API const char *wisp_model_help(size_t i);
 WISP_API wisp_status wisp_model_param_count(const char *model, size_t *count);
 WISP_API wisp_status wisp_model_param_info(const char *model, size_t index,
                                            wisp_param_info *out);
+/* The name of value of parameter index of model, a WISP_PARAM_ENUM row
+ * ("lattice" for the gas model's basis 2), static; NULL for an unknown
+ * model, index, a row of another type or a value beyond max_value. */
+WISP_API const char *wisp_model_param_choice(const char *model, size_t index, size_t value);
 
 /* ------------------------------------------------------------------------ */
 /* Phase functions                                                           */
@@ -277,7 +301,32 @@ WISP_API wisp_status wisp_phase_param_info(size_t index, size_t param, wisp_para
 WISP_API wisp_status wisp_phase_eval(size_t index, const double *params, size_t nparams,
                                      double alpha, double *k);
 
-/* Implicit macro-shape primitives (cloud model) and volume bounding shapes. */
+/* The optics' defaults: one row per key of a volume's "optics" in a scene
+ * file (docs/scene-format.md), read by the faces instead of retyping them.
+ * default_value is what a scene file without the key gets (every channel);
+ * artist_default what the Blender panel starts a new volume with.  Static;
+ * no context. */
+typedef struct wisp_optics_info {
+    size_t size;           /* the caller sets sizeof(wisp_optics_info) */
+    const char *name;      /* "absorption", static */
+    double default_value;
+    double artist_default;
+    double min_value, max_value;
+    const char *unit, *help; /* static */
+} wisp_optics_info;
+
+WISP_API size_t wisp_optics_count(void);
+/* Row index (< wisp_optics_count()) into out; INVALID_ARGUMENT for an index
+ * out of range, NULL out or out->size below this version's. */
+WISP_API wisp_status wisp_optics_get_info(size_t index, wisp_optics_info *out);
+/* The phase function a volume without "phase" gets ("isotropic", artist 0)
+ * or the Blender panel starts with ("hg", artist 1): a wisp_phase_* name,
+ * with its parameters at the phase table's defaults.  Static. */
+WISP_API const char *wisp_optics_default_phase(int artist);
+
+/* Implicit macro-shape primitives (cloud model) and volume bounding shapes.
+ * A primitive's type is its row in the primitive table
+ * (wisp_primitive_kind_*); the enum names the rows every build has. */
 typedef enum wisp_primitive_type {
     WISP_PRIM_SPHERE = 0,    /* center, radius */
     WISP_PRIM_ELLIPSOID = 1, /* center, radii */
@@ -296,6 +345,42 @@ typedef struct wisp_primitive {
     double rounding;
     double strength;
 } wisp_primitive;
+
+/* The primitive table: one row per kind, in the order of
+ * wisp_primitive_type.  Static, readable from any thread; none of these
+ * calls takes a context or sets a message. */
+typedef struct wisp_primitive_kind_info {
+    size_t size;       /* the caller sets sizeof(wisp_primitive_kind_info) */
+    const char *name;  /* "sphere": the scene file's "type", static */
+    const char *title; /* "Sphere", static */
+    const char *help;  /* one line, static */
+    size_t key_count;  /* its keys beside "type", read with wisp_primitive_get_key */
+} wisp_primitive_kind_info;
+
+/* One key of a kind: the scene file's key and the wisp_primitive field of
+ * the same name it fills. */
+typedef struct wisp_primitive_key_info {
+    size_t size;          /* the caller sets sizeof(wisp_primitive_key_info) */
+    const char *name;     /* "radius", static */
+    size_t components;    /* 1: a number (radius), 3: an [x, y, z] (center) */
+    double default_value; /* of each component, when the scene file leaves it out */
+    double min_value;     /* each component's range (-/+ infinity: none) */
+    double max_value;
+    int min_exclusive;    /* 1: min_value itself is refused (radius > 0) */
+    const char *unit;     /* "metres" or "", static */
+    const char *help;     /* one line, static */
+} wisp_primitive_key_info;
+
+WISP_API size_t wisp_primitive_kind_count(void);
+/* Row index (< wisp_primitive_kind_count()) into out; INVALID_ARGUMENT for
+ * an index out of range, NULL out, or out->size below this version's. */
+WISP_API wisp_status wisp_primitive_kind_get_info(size_t index, wisp_primitive_kind_info *out);
+/* Key key (< key_count) of kind index into out; INVALID_ARGUMENT as above.
+ * Rules across keys (a box's max above its min, rounding at most half its
+ * smallest side, a blob's strength not 0) are checked by
+ * wisp_volume_add_primitive. */
+WISP_API wisp_status wisp_primitive_get_key(size_t index, size_t key,
+                                            wisp_primitive_key_info *out);
 
 typedef enum wisp_bounds_shape {
     WISP_BOUNDS_BOX = 0,   /* the axis-aligned box min..max */

@@ -14,6 +14,17 @@ size_t wisp_model_count(void) { return density_model_count(); }
 const char *wisp_model_name(size_t i) { return model_lookup_name(i); }
 const char *wisp_model_help(size_t i) { return model_lookup_help(i); }
 
+const char *wisp_model_param_choice(const char *model, size_t index, size_t value)
+{
+    return model_lookup_param_choice(model, index, value);
+}
+
+unsigned wisp_model_flags(size_t i)
+{
+    const density_model *m = density_model_at(i);
+    return m ? m->flags & DENSITY_PUBLIC_FLAGS : 0u;
+}
+
 wisp_status wisp_model_param_count(const char *model, size_t *count)
 {
     return model_lookup_param_count(model, count);

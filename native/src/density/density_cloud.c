@@ -25,7 +25,7 @@
  * and 0 outside the bounding shape.  Since |q - p| <= displacement A per
  * axis (3.5 A for Worley) and the field is 0 outside the primitives' boxes,
  * d is exactly 0 outside those boxes grown by that much: that test skips
- * the noise.  It is made per primitive (cloud_reach below: each support
+ * the noise.  It is made per primitive (density_cloud_cull.c: each support
  * grown by that much, round primitives as exact Minkowski sums with the
  * cube of displacements), both for points (cloud_prepare) and for the boxes
  * of max_density, which empty-space skipping asks per coarse cell: on
@@ -46,6 +46,7 @@
 #include <stdlib.h>
 
 #include "density.h"
+#include "density_cloud_cull.h"
 #include "density_util.h"
 
 enum {
@@ -72,19 +73,7 @@ enum {
 static const wisp_param_info cloud_params[CP_COUNT] = {
     [CP_DENSITY] = {"density", WISP_PARAM_FLOAT, 10.0, 0.0, 1e6, "1/m",
                     "density of the cloud's core"},
-    [CP_SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",
-                 "noise seed: each seed gives a different, reproducible cloud"},
-    [CP_BASIS] = {"basis", WISP_PARAM_INT, 0.0, 0.0, 4.0, "",
-                  "noise basis: 0 improved Perlin, 1 Perlin 1985, 2 Ebert's 64^3 value "
-                  "lattice, 3 Worley F1, 4 Worley F2-F1"},
-    [CP_FREQUENCY] = {"frequency", WISP_PARAM_FLOAT, 2.0, 0.0, 1e4, "1/m",
-                      "noise frequency: noise cells per metre in the first octave"},
-    [CP_OCTAVES] = {"octaves", WISP_PARAM_FLOAT, 5.0, 1.0, 16.0, "",
-                    "noise octaves; a fractional last octave is blended in"},
-    [CP_LACUNARITY] = {"lacunarity", WISP_PARAM_FLOAT, 2.0, 1.0, 8.0, "",
-                       "frequency ratio between octaves"},
-    [CP_GAIN] = {"gain", WISP_PARAM_FLOAT, 0.5, 0.05, 1.0, "",
-                 "amplitude ratio between octaves (higher: rougher surface)"},
+    DENSITY_NOISE_ROWS(CP_, "cloud", 0.0, "", "noise", "surface"),
     [CP_DISPLACEMENT] = {"displacement", WISP_PARAM_FLOAT, 0.3, 0.0, 1e4, "m",
                          "how far noise displaces the macro shape per unit of fBm (billow size)"},
     [CP_THRESHOLD] = {"threshold", WISP_PARAM_FLOAT, 0.5, 0.0, 1.0, "",
@@ -110,272 +99,6 @@ static const wisp_param_info cloud_params[CP_COUNT] = {
 static const vec3 off_x = {0.0f, 0.0f, 0.0f};
 static const vec3 off_y = {31.416f, -17.32f, 9.87f};
 static const vec3 off_z = {-23.71f, 11.09f, 27.18f};
-
-/* Where one primitive's field can be non-zero at a displaced point q = p +
- * displacement D, as a region of p: q lies in the primitive's support (its
- * box; for spheres, ellipsoids and blobs the ellipsoid of its radii) and
- * |q - p| <= g per axis, with g = displacement * d_bound.  So p is in the
- * box grown by g and, for the round kinds, the ellipsoid "grown" by the
- * cube of half-side g: the per-axis clamp max(|p - c| - g, 0) is the
- * nearest point of that cube in the ellipsoid's scaled metric (the metric
- * is separable), so sum (max(|p_a - c_a| - g, 0) / r_a)^2 < 1 is exact. */
-typedef struct cloud_reach {
-    aabb box;     /* the support's box grown by g */
-    vec3 center;
-    vec3 inv_r;   /* 1 / radii, the radii grown by CLOUD_REACH_SLACK; 0: box only */
-    float g;      /* the growth, margins included */
-} cloud_reach;
-
-/* Safety margins for float rounding: g grows by a relative 1e-4 plus a few
- * ulps of the coordinates (the displaced point q is rounded, the fractal
- * sums can exceed A by a few ulps), and the ellipsoids' radii by 1e-3.  Both
- * are far above any rounding error and cost < 0.1% of the reach. */
-#define CLOUD_REACH_REL 1e-4f
-#define CLOUD_REACH_ULPS 16.0f
-#define CLOUD_REACH_SLACK 1e-3f
-
-typedef struct cloud_state {
-    noise_tables noise;
-    wisp_noise_basis basis;
-    float amplitude;    /* A */
-    float d_offset;     /* subtracted from each D_i: centres the Worley bases (>= 0) */
-    float d_bound;      /* |D_i - d_offset| never exceeds this */
-    const shape_prim *prims;
-    size_t prim_count;
-    shape_prim fallback; /* the default ellipsoid when there are no primitives */
-    aabb reach;          /* where d can be non-zero: primitive boxes grown by displacement A */
-    cloud_reach *reaches; /* per primitive with support: its own reach (tighter) */
-    size_t reach_count;
-    int tight;           /* 1: cull with reaches too (the default); 0: the union box only */
-    unsigned char *cells; /* CLOUD_CELL_* per cell over the bounds (NULL: none) */
-    int cn[3];
-    vec3 corigin, cinv;  /* bounds.min; cells per metre */
-    float base_z, base_band;
-    float th_lo, th_hi;  /* smoothstep edges */
-} cloud_state;
-
-/* The x in [0, 1] with smooth01(x) = 3x^2 - 2x^3 = e, rounded down (by
- * bisection, then less 1e-6): a field below e lies below it. */
-static float cloud_smooth01_inverse(float e)
-{
-    if (!(e > 0.0f))
-        return 0.0f;
-    double lo = 0.0, hi = 1.0;
-    for (int i = 0; i < 40; i++) {
-        double m = 0.5 * (lo + hi);
-        if (m * m * (3.0 - 2.0 * m) < (double)e)
-            lo = m;
-        else
-            hi = m;
-    }
-    return (float)fmax(0.0, lo - 1e-6);
-}
-
-/* One reach per primitive with support (a negative blob only carves), into
- * s->reaches.  Returns 0 on allocation failure.
- *
- * The supports are shrunk to where a primitive's term can matter.  The
- * union is f = 1 - (1 - B) prod_j (1 - f_j) over the N = (non-blob count) +
- * (1 if any blob) terms, B the clamped blob sum, and the density is 0 where
- * f <= th_lo.  If every f_j <= e and B <= e with (1 - e)^N = 1 - th', th'
- * a little below th_lo, then f <= th' < th_lo; B <= e holds where every
- * positive blob's term is <= e / (positive blob count).  So a primitive's
- * support need only be where its term exceeds that share:
- *   sphere, ellipsoid: r < 1 - SHAPE_SOFT_WIDTH x_e (x_e: smooth01(x_e) = e);
- *   box: the box shrunk by SHAPE_SOFT_WIDTH h x_e (a rounded box's field is
- *        at most the sharp box's);
- *   blob: r^2 < 1 - (b / strength)^(1/3) with b the blob share (none at
- *        all when b >= strength: its term never exceeds its share).
- * (shape.c: the fields.)  th_lo = 0 leaves the supports whole. */
-static int cloud_build_reaches(cloud_state *s, aabb bounds, float grow)
-{
-    s->reaches = NULL;
-    s->reach_count = 0;
-    if (s->prim_count == 0)
-        return 1;
-    s->reaches = malloc(s->prim_count * sizeof *s->reaches);
-    if (!s->reaches)
-        return 0;
-    /* Largest coordinate magnitude a displaced point can have: the ulps of
-     * the margin are counted at it. */
-    aabb u = shape_union_bounds(s->prims, s->prim_count);
-    float mag = fmaxf(fmaxf(fmaxf(fabsf(u.min.x), fabsf(u.max.x)),
-                            fmaxf(fabsf(u.min.y), fabsf(u.max.y))),
-                      fmaxf(fmaxf(fabsf(u.min.z), fabsf(u.max.z)),
-                            fmaxf(fmaxf(fabsf(bounds.min.x), fabsf(bounds.max.x)),
-                                  fmaxf(fmaxf(fabsf(bounds.min.y), fabsf(bounds.max.y)),
-                                        fmaxf(fabsf(bounds.min.z), fabsf(bounds.max.z))))));
-    float g = grow * (1.0f + CLOUD_REACH_REL) + CLOUD_REACH_ULPS * FLT_EPSILON * (mag + grow);
-    /* The per-term budget e (see above), th' = 0.99 th_lo - 1e-6 for the
-     * rounding of the fields. */
-    size_t others = 0, blobs = 0;
-    for (size_t i = 0; i < s->prim_count; i++) {
-        if (s->prims[i].type != WISP_PRIM_BLOB)
-            others++;
-        else if (s->prims[i].strength > 0.0f)
-            blobs++;
-    }
-    const double terms = (double)others + (blobs > 0 ? 1.0 : 0.0);
-    const double thp = 0.99 * (double)s->th_lo - 1e-6;
-    const double e = thp > 0.0 && terms > 0.0 ? 1.0 - pow(1.0 - thp, 1.0 / terms) : 0.0;
-    const float x_e = cloud_smooth01_inverse((float)e);
-    const float k = 1.0f + CLOUD_REACH_SLACK;
-    for (size_t i = 0; i < s->prim_count; i++) {
-        const shape_prim *p = &s->prims[i];
-        if (p->type == WISP_PRIM_BLOB && p->strength < 0.0f)
-            continue;
-        vec3 lo = p->min, hi = p->max; /* the support's box */
-        float rho = 1.0f;              /* round kinds: the share of the radii */
-        if (p->type == WISP_PRIM_BOX) {
-            float d = SHAPE_SOFT_WIDTH * p->radius * x_e * (1.0f - CLOUD_REACH_SLACK);
-            lo = v3_add(lo, v3(d, d, d));
-            hi = v3_sub(hi, v3(d, d, d));
-        } else if (p->type == WISP_PRIM_BLOB) {
-            double b = e / (double)blobs;
-            if (b >= (double)p->strength)
-                continue; /* never above its share */
-            rho = (float)sqrt(1.0 - cbrt(b / (double)p->strength));
-        } else {
-            rho = 1.0f - SHAPE_SOFT_WIDTH * x_e;
-        }
-        cloud_reach *c = &s->reaches[s->reach_count++];
-        c->center = p->center;
-        c->g = g;
-        if (p->type == WISP_PRIM_BOX) {
-            c->inv_r = v3(0.0f, 0.0f, 0.0f);
-        } else {
-            /* radii rho r, grown by the slack: the box around them too */
-            vec3 r = v3_scale(p->radii, rho * k);
-            r = v3_min(r, v3_scale(p->radii, k));
-            lo = v3_sub(p->center, r);
-            hi = v3_add(p->center, r);
-            c->inv_r = v3(1.0f / r.x, 1.0f / r.y, 1.0f / r.z);
-        }
-        c->box.min = v3_sub(lo, v3(g, g, g));
-        c->box.max = v3_add(hi, v3(g, g, g));
-    }
-    return 1;
-}
-
-/* Distance from x to [lo, hi] along one axis (0 inside). */
-static inline float cloud_gap(float x, float lo, float hi)
-{
-    return x < lo ? lo - x : x > hi ? x - hi : 0.0f;
-}
-
-/* Whether the box [lo, hi] (a point when lo = hi) meets reach c. */
-static inline int cloud_reach_meets(const cloud_reach *c, vec3 lo, vec3 hi)
-{
-    if (hi.x < c->box.min.x || hi.y < c->box.min.y || hi.z < c->box.min.z ||
-        lo.x > c->box.max.x || lo.y > c->box.max.y || lo.z > c->box.max.z)
-        return 0;
-    if (c->inv_r.x == 0.0f)
-        return 1;
-    /* (ternaries, not fmaxf: without -ffinite-math-only fmaxf is a call) */
-    float ex = cloud_gap(c->center.x, lo.x, hi.x) - c->g;
-    float ey = cloud_gap(c->center.y, lo.y, hi.y) - c->g;
-    float ez = cloud_gap(c->center.z, lo.z, hi.z) - c->g;
-    ex = ex > 0.0f ? ex * c->inv_r.x : 0.0f;
-    ey = ey > 0.0f ? ey * c->inv_r.y : 0.0f;
-    ez = ez > 0.0f ? ez * c->inv_r.z : 0.0f;
-    return ex * ex + ey * ey + ez * ez < 1.0f;
-}
-
-/* Whether the box [lo, hi] meets any primitive's reach: if not, the
- * density is 0 at every point of it. */
-static inline int cloud_reaches_meet(const cloud_state *s, vec3 lo, vec3 hi)
-{
-    for (size_t i = 0; i < s->reach_count; i++)
-        if (cloud_reach_meets(&s->reaches[i], lo, hi))
-            return 1;
-    return 0;
-}
-
-/* A coarse grid over the bounds classifies cells once per commit so that
- * most points skip the per-reach tests: CLOUD_CELL_CLEAR cells meet no
- * reach (every point in them reads 0), CLOUD_CELL_COVERED cells lie inside
- * one reach (no point in them is culled), CLOUD_CELL_MIXED cells ask the
- * reaches.  Cells are classified grown by 1% of a cell, since a point is
- * mapped to a cell by a float product and floor that may be off by a
- * rounding error at a cell face.  A reach is convex (a Minkowski sum of
- * convex sets), so it holds a box when it holds the box's 8 corners.
- * A build may define a smaller CLOUD_CELLS (the fuzz build does, to commit
- * clouds in microseconds); the classes stay exact at any count. */
-#ifndef CLOUD_CELLS
-#define CLOUD_CELLS 32
-#endif
-enum { CLOUD_CELL_CLEAR, CLOUD_CELL_COVERED, CLOUD_CELL_MIXED };
-
-static int cloud_reach_holds(const cloud_reach *c, vec3 lo, vec3 hi)
-{
-    if (lo.x < c->box.min.x || lo.y < c->box.min.y || lo.z < c->box.min.z ||
-        hi.x > c->box.max.x || hi.y > c->box.max.y || hi.z > c->box.max.z)
-        return 0;
-    if (c->inv_r.x == 0.0f)
-        return 1;
-    for (int i = 0; i < 8; i++) {
-        vec3 q = v3(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z);
-        if (!cloud_reach_meets(c, q, q))
-            return 0;
-    }
-    return 1;
-}
-
-static void cloud_build_cells(cloud_state *s, aabb b)
-{
-    s->cells = NULL;
-    vec3 size = v3_sub(b.max, b.min);
-    float longest = fmaxf(size.x, fmaxf(size.y, size.z));
-    if (!(size.x > 0.0f && size.y > 0.0f && size.z > 0.0f) || !isfinite(longest))
-        return;
-    const float sz[3] = {size.x, size.y, size.z};
-    for (int a = 0; a < 3; a++) {
-        int n = (int)ceilf(CLOUD_CELLS * sz[a] / longest);
-        s->cn[a] = n < 1 ? 1 : n > CLOUD_CELLS ? CLOUD_CELLS : n;
-    }
-    s->cells = malloc((size_t)s->cn[0] * (size_t)s->cn[1] * (size_t)s->cn[2]);
-    if (!s->cells)
-        return; /* not an error: every point asks the reaches */
-    vec3 cell = v3(size.x / (float)s->cn[0], size.y / (float)s->cn[1], size.z / (float)s->cn[2]);
-    vec3 margin = v3_scale(cell, 0.01f);
-    s->corigin = b.min;
-    s->cinv = v3((float)s->cn[0] / size.x, (float)s->cn[1] / size.y, (float)s->cn[2] / size.z);
-    unsigned char *e = s->cells;
-    for (int k = 0; k < s->cn[2]; k++)
-        for (int j = 0; j < s->cn[1]; j++)
-            for (int i = 0; i < s->cn[0]; i++) {
-                vec3 lo = v3_sub(v3(b.min.x + cell.x * (float)i, b.min.y + cell.y * (float)j,
-                                    b.min.z + cell.z * (float)k),
-                                 margin);
-                vec3 hi = v3_add(v3_add(lo, cell), v3_scale(margin, 2.0f));
-                unsigned char c = CLOUD_CELL_CLEAR;
-                for (size_t r = 0; r < s->reach_count && c != CLOUD_CELL_COVERED; r++) {
-                    if (cloud_reach_holds(&s->reaches[r], lo, hi))
-                        c = CLOUD_CELL_COVERED;
-                    else if (cloud_reach_meets(&s->reaches[r], lo, hi))
-                        c = CLOUD_CELL_MIXED;
-                }
-                *e++ = c;
-            }
-}
-
-/* Whether the point p (inside the bounds) may have density: its cell's
- * class, the reaches for a mixed cell. */
-static inline int cloud_point_reached(const cloud_state *s, vec3 p)
-{
-    if (!s->cells)
-        return cloud_reaches_meet(s, p, p);
-    int i = (int)((p.x - s->corigin.x) * s->cinv.x);
-    int j = (int)((p.y - s->corigin.y) * s->cinv.y);
-    int k = (int)((p.z - s->corigin.z) * s->cinv.z);
-    i = i < 0 ? 0 : i >= s->cn[0] ? s->cn[0] - 1 : i;
-    j = j < 0 ? 0 : j >= s->cn[1] ? s->cn[1] - 1 : j;
-    k = k < 0 ? 0 : k >= s->cn[2] ? s->cn[2] - 1 : k;
-    unsigned char c = s->cells[((size_t)k * (size_t)s->cn[1] + (size_t)j) * (size_t)s->cn[0] + (size_t)i];
-    if (c == CLOUD_CELL_MIXED)
-        return cloud_reaches_meet(s, p, p);
-    return c == CLOUD_CELL_COVERED;
-}
 
 static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
 {
@@ -529,13 +252,13 @@ static float cloud_density(const wisp_volume *v, vec3 p, float t)
     const float oct = density_param(v, CP_OCTAVES), lac = density_param(v, CP_LACUNARITY),
                 gain = density_param(v, CP_GAIN);
     cloud_fbm_points(v, n, t, &dx, &dy, &dz);
-    if (!cloud_shape(v, s, p, density_fbm(&s->noise, s->basis, dx, oct, lac, gain),
-                     density_fbm(&s->noise, s->basis, dy, oct, lac, gain),
-                     density_fbm(&s->noise, s->basis, dz, oct, lac, gain), &S))
+    if (!cloud_shape(v, s, p, noise_fbm_rotated(&s->noise, s->basis, dx, oct, lac, gain),
+                     noise_fbm_rotated(&s->noise, s->basis, dy, oct, lac, gain),
+                     noise_fbm_rotated(&s->noise, s->basis, dz, oct, lac, gain), &S))
         return 0.0f;
     float turb = 0.0f;
     if (density_param(v, CP_WISPINESS) > 0.0f) /* the fourth fractal sum only when it is used */
-        turb = density_turbulence(&s->noise, s->basis, v3_scale(n, 2.0f), oct, lac, gain);
+        turb = noise_turbulence_rotated(&s->noise, s->basis, v3_scale(n, 2.0f), oct, lac, gain);
     return cloud_finish(v, s, S, base_factor, turb);
 }
 
@@ -576,7 +299,7 @@ static void cloud_density_batch(const wisp_volume *v, size_t n, const float *x, 
         if (k == 0)
             continue;
         for (int c = 0; c < 3; c++)
-            density_fbm_batch(&s->noise, s->basis, k, px[c], py[c], pz[c], oct, lac, gain, f[c]);
+            noise_fbm_rotated_batch(&s->noise, s->basis, k, px[c], py[c], pz[c], oct, lac, gain, f[c]);
         /* Keep the points inside the band, compacted in place (j2 <= j). */
         size_t k2 = 0;
         for (size_t j = 0; j < k; j++) {
@@ -595,7 +318,7 @@ static void cloud_density_batch(const wisp_volume *v, size_t n, const float *x, 
         }
         float *turb = f[0]; /* reused: the fBm values are consumed */
         if (wispy && k2 > 0)
-            density_turbulence_batch(&s->noise, s->basis, k2, nx, ny, nz, oct, lac, gain, turb);
+            noise_turbulence_rotated_batch(&s->noise, s->basis, k2, nx, ny, nz, oct, lac, gain, turb);
         for (size_t j = 0; j < k2; j++)
             out[idx[j]] = cloud_finish(v, s, S[j], base[j], wispy ? turb[j] : 0.0f);
     }
@@ -643,17 +366,23 @@ static float cloud_max(const wisp_volume *v, aabb box, float t)
     return density_param(v, CP_DENSITY) * base_factor;
 }
 
+extern const density_model density_cloud_model;
+
 void density_cloud_set_tight(wisp_volume *v, int tight)
 {
     if (v->model == &density_cloud_model && v->state)
         ((cloud_state *)v->state)->tight = tight != 0;
 }
 
+static const char *const *const cloud_choices[CP_COUNT] = {DENSITY_NOISE_CHOICES(CP_)};
+
 const density_model density_cloud_model = {
     .name = "cloud",
     .help = "Ebert's cumulus: implicit macro shape from primitives, displaced by noise, wispy",
     .params = cloud_params,
     .param_count = CP_COUNT,
+    .param_choices = cloud_choices,
+    .flags = DENSITY_TAKES_PRIMITIVES | DENSITY_CACHEABLE,
     .commit = cloud_commit,
     .release = cloud_release,
     .density = cloud_density,

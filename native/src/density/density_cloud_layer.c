@@ -178,8 +178,8 @@ static void make_tileable(const noise_tables *t, float cells_x, float cells_y, f
                 float du = (c & 1) ? 1.0f : 0.0f, dv = (c & 2) ? 1.0f : 0.0f;
                 float wt = ((c & 1) ? u : 1 - u) * ((c & 2) ? v : 1 - v);
                 vec3 q = v3((u - du) * cells_x, (v - dv) * cells_y, z);
-                float p = density_fbm(t, WISP_NOISE_IMPROVED, q, 4.0f, 2.0f, 0.5f) / A;
-                float wf = density_fbm(t, WISP_NOISE_WORLEY_F1, v3_scale(q, 1.3f), 4.0f, 2.0f, 0.5f) / A;
+                float p = noise_fbm_rotated(t, WISP_NOISE_IMPROVED, q, 4.0f, 2.0f, 0.5f) / A;
+                float wf = noise_fbm_rotated(t, WISP_NOISE_WORLEY_F1, v3_scale(q, 1.3f), 4.0f, 2.0f, 0.5f) / A;
                 float n = p + 0.5f * (0.5f - fminf(1.0f, wf));
                 wsum += wt * n;
                 w2 += wt * wt;
@@ -322,7 +322,7 @@ static float layer_density(const wisp_volume *v, vec3 p, float t)
     const float ns = density_param(v, LP_NOISE_SCALE);
     const vec3 q = v3(mx / ns, my / ns, p.z / ns + density_param(v, LP_EVOLVE) * t);
     const float A = s->amplitude;
-    const float P = 0.5f + 0.5f * density_fbm(&s->noise, WISP_NOISE_IMPROVED, q, LAYER_OCTAVES, 2.0f, 0.5f) / A;
+    const float P = 0.5f + 0.5f * noise_fbm_rotated(&s->noise, WISP_NOISE_IMPROVED, q, LAYER_OCTAVES, 2.0f, 0.5f) / A;
     /* h' >= h (P <= 1, cov <= 1): the profile's top d bounds h */
     const float hp = h * (1.25f - 0.5f * P) / (0.35f + 0.65f * cov) * (1.0f / 0.75f);
     float T = density_param(v, LP_CLOUD_TYPE);
@@ -339,13 +339,13 @@ static float layer_density(const wisp_volume *v, vec3 p, float t)
     const float G = density_smoothstep(pr[0], pr[1], hp) * (1.0f - density_smoothstep(pr[2], pr[3], hp));
     if (!(G > 0.0f))
         return 0.0f;
-    const float Wi = 1.0f - fminf(1.0f, density_fbm(&s->noise, WISP_NOISE_WORLEY_F1, q, LAYER_OCTAVES, 2.0f, 0.5f) / A);
+    const float Wi = 1.0f - fminf(1.0f, noise_fbm_rotated(&s->noise, WISP_NOISE_WORLEY_F1, q, LAYER_OCTAVES, 2.0f, 0.5f) / A);
     const float S = G * (P + 1.0f - Wi) / (2.0f - Wi);
     const float er = density_param(v, LP_EROSION);
     float shape = S;
     if (er > 0.0f) {
         const vec3 qd = v3_scale(q, ns / density_param(v, LP_DETAIL_SCALE));
-        const float E = 1.0f - fminf(1.0f, density_fbm(&s->noise, WISP_NOISE_WORLEY_F1, qd, LAYER_OCTAVES, 2.0f, 0.5f) / A);
+        const float E = 1.0f - fminf(1.0f, noise_fbm_rotated(&s->noise, WISP_NOISE_WORLEY_F1, qd, LAYER_OCTAVES, 2.0f, 0.5f) / A);
         const float mix = fminf(1.0f, 4.0f * hp);
         const float lo = er * ((1.0f - E) * (1.0f - mix) + E * mix);
         shape = fmaxf(0.0f, (S - lo) / (1.0f - lo));
@@ -396,6 +396,7 @@ const density_model density_cloud_layer_model = {
             "eroded by Worley fBm (Schneider 2015, Nubis)",
     .params = layer_params,
     .param_count = LP_COUNT,
+    .flags = DENSITY_TAKES_MAP | DENSITY_CACHEABLE | DENSITY_CACHE_ON_REQUEST,
     .commit = layer_commit,
     .release = layer_release,
     .density = layer_density,

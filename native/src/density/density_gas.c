@@ -75,19 +75,7 @@ static const wisp_param_info gas_params[GP_COUNT] = {
     [GP_DENSITY] = {"density", WISP_PARAM_FLOAT, 8.0, 0.0, 1e6, "1/m",
                     "overall density scale: the densest gas has this density (times "
                     "turbulence_scale^power when turbulence_scale > 1)"},
-    [GP_SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",
-                 "noise seed: each seed gives a different, reproducible gas"},
-    [GP_BASIS] = {"basis", WISP_PARAM_INT, 2.0, 0.0, 4.0, "",
-                  "noise basis: 0 improved Perlin, 1 Perlin 1985, 2 Ebert's 64^3 value "
-                  "lattice (thesis), 3 Worley F1, 4 Worley F2-F1"},
-    [GP_FREQUENCY] = {"frequency", WISP_PARAM_FLOAT, 2.0, 0.0, 1e4, "1/m",
-                      "noise frequency: noise cells per metre in the first octave"},
-    [GP_OCTAVES] = {"octaves", WISP_PARAM_FLOAT, 5.0, 1.0, 16.0, "",
-                    "turbulence octaves; a fractional last octave is blended in"},
-    [GP_LACUNARITY] = {"lacunarity", WISP_PARAM_FLOAT, 2.0, 1.0, 8.0, "",
-                       "frequency ratio between octaves"},
-    [GP_GAIN] = {"gain", WISP_PARAM_FLOAT, 0.5, 0.05, 1.0, "",
-                 "amplitude ratio between octaves (higher: rougher gas)"},
+    DENSITY_NOISE_ROWS(GP_, "gas", 2.0, ", thesis", "turbulence", "gas"),
     [GP_POWER] = {"power", WISP_PARAM_FLOAT, 3.0, 0.05, 20.0, "",
                   "exponent on the turbulence: higher gives thinner, more separated wisps"},
     [GP_VEIN_FREQUENCY] = {"vein_frequency", WISP_PARAM_FLOAT, 4.0, 0.0, 1e4, "rad/m",
@@ -255,7 +243,7 @@ static float gas_density(const wisp_volume *v, vec3 p, float t)
     vec3 q, n;
     if (!gas_prepare(v, s, p, t, &q, &n))
         return 0.0f;
-    float turb = density_turbulence(&s->noise, s->basis, n, density_param(v, GP_OCTAVES),
+    float turb = noise_turbulence_rotated(&s->noise, s->basis, n, density_param(v, GP_OCTAVES),
                                     density_param(v, GP_LACUNARITY), density_param(v, GP_GAIN));
     return gas_finish(v, s, p, q.x, turb);
 }
@@ -288,7 +276,7 @@ static void gas_density_batch(const wisp_volume *v, size_t n, const float *x, co
         }
         if (k == 0)
             continue;
-        density_turbulence_batch(&s->noise, s->basis, k, nx, ny, nz, density_param(v, GP_OCTAVES),
+        noise_turbulence_rotated_batch(&s->noise, s->basis, k, nx, ny, nz, density_param(v, GP_OCTAVES),
                                  density_param(v, GP_LACUNARITY), density_param(v, GP_GAIN), turb);
         for (size_t j = 0; j < k; j++) {
             size_t i = idx[j];
@@ -310,11 +298,15 @@ static float gas_max(const wisp_volume *v, aabb box, float t)
     return density_param(v, GP_DENSITY) * top;
 }
 
+static const char *const *const gas_choices[GP_COUNT] = {DENSITY_NOISE_CHOICES(GP_)};
+
 const density_model density_gas_model = {
     .name = "gas",
     .help = "Ebert's steam: turbulence to a power, sine veins, edge falloff, rising dissipation",
     .params = gas_params,
     .param_count = GP_COUNT,
+    .param_choices = gas_choices,
+    .flags = DENSITY_CACHEABLE,
     .commit = gas_commit,
     .release = gas_release,
     .density = gas_density,

@@ -33,3 +33,16 @@ wisp_status model_lookup_param_info(const char *model, size_t index, wisp_param_
     *out = m->params[index];
     return WISP_STATUS_OK;
 }
+
+const char *model_lookup_param_choice(const char *model, size_t index, size_t value)
+{
+    const density_model *m = density_model_find(model);
+    if (!m || index >= m->param_count || m->params[index].type != WISP_PARAM_ENUM ||
+        !m->param_choices || !m->param_choices[index] || (double)value > m->params[index].max_value)
+        return NULL;
+    const char *const *names = m->param_choices[index];
+    for (size_t i = 0; names[i]; i++)
+        if (i == value)
+            return names[i];
+    return NULL;
+}

@@ -14,5 +14,6 @@ const char *model_lookup_help(size_t i);
  * no message (they take no context). */
 wisp_status model_lookup_param_count(const char *model, size_t *count);
 wisp_status model_lookup_param_info(const char *model, size_t index, wisp_param_info *out);
+const char *model_lookup_param_choice(const char *model, size_t index, size_t value);
 
 #endif

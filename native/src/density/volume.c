@@ -85,6 +85,20 @@ void volume_destroy(wisp_volume *v)
 const char *volume_model(const wisp_volume *v) { return v ? v->model->name : NULL; }
 
 /* Setters refuse a committed volume: after commit it is shared read-only. */
+/* "'cloud'" (or "'a', 'b'"): the models with every flag in flags, into buf. */
+static void list_models_with(unsigned flags, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; i < density_model_count(); i++) {
+        const density_model *m = density_model_at(i);
+        if (!density_model_has(m, flags) || used >= len)
+            continue;
+        int w = snprintf(buf + used, len - used, "%s'%s'", used ? ", " : "", m->name);
+        used += w > 0 ? (size_t)w : 0;
+    }
+}
+
 static wisp_status check_mutable(const wisp_volume *v, const char *what)
 {
     if (v->committed)
@@ -116,7 +130,7 @@ wisp_status volume_set_param(wisp_volume *v, const char *name, double value)
     if (!isfinite(value))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s.%s: %g is not a finite number",
                          m->name, p->name, value);
-    if (p->type == WISP_PARAM_INT && value != floor(value))
+    if ((p->type == WISP_PARAM_INT || p->type == WISP_PARAM_ENUM) && value != floor(value))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s.%s: %.17g is not an integer",
                          m->name, p->name, value);
     if (p->type == WISP_PARAM_BOOL && value != 0.0 && value != 1.0)
@@ -243,10 +257,13 @@ wisp_status volume_add_primitive(wisp_volume *v, const wisp_primitive *prim)
         return s;
     if (!prim)
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "add_primitive: prim is NULL");
-    if (v->model != &density_cloud_model)
+    if (!density_model_has(v->model, DENSITY_TAKES_PRIMITIVES)) {
+        char which[128];
+        list_models_with(DENSITY_TAKES_PRIMITIVES, which, sizeof which);
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "model '%s' takes no shape primitives (only 'cloud' has a macro shape)",
-                         v->model->name);
+                         "model '%s' takes no shape primitives (only %s has a macro shape)",
+                         v->model->name, which);
+    }
     wisp_primitive in = {0};
     s = struct_size_read(v->ctx, "wisp_primitive", &in, sizeof in, prim, sizeof in);
     if (s != WISP_STATUS_OK)
@@ -289,10 +306,15 @@ static void adopt_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz, float *d
 
 static wisp_status check_grid_model(const wisp_volume *v, const char *what)
 {
-    if (v->model != &density_grid_model && v->model != &density_cloud_layer_model)
+    if (!density_model_has(v->model, DENSITY_TAKES_GRID) &&
+        !density_model_has(v->model, DENSITY_TAKES_MAP)) {
+        char grids[128], maps[128];
+        list_models_with(DENSITY_TAKES_GRID, grids, sizeof grids);
+        list_models_with(DENSITY_TAKES_MAP, maps, sizeof maps);
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: model '%s' takes no grid data (only 'grid' does, and "
-                         "'cloud_layer' its weather map)", what, v->model->name);
+                         "%s: model '%s' takes no grid data (only %s does, and %s a map)", what,
+                         v->model->name, grids, maps);
+    }
     return WISP_STATUS_OK;
 }
 
@@ -386,7 +408,7 @@ wisp_status volume_commit(wisp_volume *v)
      * come from a .vdb gets OpenVDB's sampler here, from the io layer;
      * the module is opened only then. */
     double sampling = 0.0;
-    if (v->model == &density_grid_model && !v->grid_sampler &&
+    if (density_model_has(v->model, DENSITY_TAKES_GRID) && !v->grid_sampler &&
         volume_get_param(v, "sampling", &sampling) == WISP_STATUS_OK && sampling == 2.0) {
         const vdb_module *m = vdb_module_get();
         v->grid_sampler = m ? m->sample : NULL;
