@@ -173,3 +173,26 @@ def test_flame_outside_the_density_box_still_emits(tmp_path):
     z = np.array([(N - 1) * H / 2 + 0.8 - (i + 0.5) * 1.6 / 64 for i in range(64)])
     rows = (z > 0.85) & (z < 1.05)
     assert np.abs(img[rows][:, 22:42] / (L - H / 4) - 1).max() < 2e-3
+
+
+def test_empty_flame_grid_emits_nothing(tmp_path):
+    # A simulation's first frames hold an empty flame grid: the frame renders
+    # as its smoke alone (here no light and no scattering: black), not exit 2.
+    g = vdb.FloatGrid(0.0)
+    g.name = "density"
+    g.gridClass = vdb.GridClass.FOG_VOLUME
+    g.transform = vdb.createLinearTransform(voxelSize=H)
+    g.copyFromArray(np.full((N, N, N), 1.0, np.float32), ijk=(0, 0, 0), tolerance=0.0)
+    f = vdb.FloatGrid(0.0)
+    f.name = "flame"
+    f.gridClass = vdb.GridClass.FOG_VOLUME
+    f.transform = vdb.createLinearTransform(voxelSize=H)
+    vdb.write(str(tmp_path / "fire.vdb"), grids=[g, f])
+    px = render(tmp_path, scene({"grid": "flame", "mode": "color", "color": [1, 0.5, 0.2],
+                                 "strength": 3.0}))
+    assert np.abs(px).max() == 0.0
+    # and the same frame with a flame emits (the test can tell them apart)
+    write_fire(tmp_path / "fire.vdb")
+    px = render(tmp_path, scene({"grid": "flame", "mode": "color", "color": [1, 0.5, 0.2],
+                                 "strength": 3.0}))
+    assert px.mean() > 0.01

@@ -109,3 +109,29 @@ def test_bad_sequences_exit_2(tmp_path, case, args, message):
     assert message in r.stderr, r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "seq.json").exists()
+
+
+def test_empty_frames_render_the_background(tmp_path):
+    # Frame 1's grid is empty (before the simulation makes smoke): `render
+    # --frames` renders it as the bare background, and goes on to the frames
+    # that have smoke, rather than refusing the frame.
+    make_sequence(tmp_path / "cache", frames=range(1, 3))
+    r = run("import", tmp_path / "cache" / "fluid_data_####.vdb", "-o", tmp_path / "seq.json")
+    assert r.returncode == 0, r.stderr
+    seq = json.loads((tmp_path / "seq.json").read_text())
+    seq["background"] = [0.25, 0.5, 0.75]
+    (tmp_path / "seq.json").write_text(json.dumps(seq))
+    r = run("render", tmp_path / "seq.json", "--frames", "1-2", "-o", tmp_path / "f_####.pfm",
+            "--width", "32", "--height", "18", "--quiet")
+    assert r.returncode == 0, r.stderr
+
+    def pixels(path):
+        data = open(path, "rb").read()
+        head = data.split(b"\n", 3)
+        w, h = map(int, head[1].split())
+        return np.frombuffer(head[3][:w * h * 12], dtype="<f4").reshape(h, w, 3)
+
+    empty, smoke = pixels(tmp_path / "f_0001.pfm"), pixels(tmp_path / "f_0002.pfm")
+    # the background exactly (float32 of 0.25, 0.5, 0.75), every pixel
+    assert np.array_equal(empty, np.broadcast_to(np.float32([0.25, 0.5, 0.75]), empty.shape))
+    assert np.abs(smoke - empty).max() > 0.01  # frame 2's smoke shows

@@ -673,6 +673,35 @@ static int has_suffix(const char *s, const char *suf)
 }
 
 /* Loads a grid volume's file; *gb gets a .vdb's own world bounds. */
+/* Whether path's float grid named grid_name ("density" when NULL) is
+ * there, alone of its name, not a level set, and has no active voxels;
+ * then [gmin, gmax] is one voxel at the origin.  Anything else (a missing,
+ * doubled or wrong-typed grid, an unreadable file) is left to
+ * vdb_grid_read, which says what is wrong. */
+static int vdb_grid_is_empty(wisp_context *ctx, const char *path, const char *grid_name,
+                             double gmin[3], double gmax[3])
+{
+    wisp_vdb_grid_info info[64];
+    size_t n = 0, named = 0, found = 0;
+    if (vdb_grid_list(ctx, path, info, 64, &n) != WISP_STATUS_OK) {
+        wisp_clear_error(ctx);
+        return 0;
+    }
+    const char *want = grid_name ? grid_name : "density";
+    for (size_t i = 0; i < n && i < 64; i++)
+        if (!strcmp(info[i].name, want))
+            named++, found = i;
+    if (named != 1 || !info[found].empty || strcmp(info[found].value_type, "float") ||
+        !strcmp(info[found].grid_class, "level set"))
+        return 0;
+    for (int a = 0; a < 3; a++) {
+        double h = info[found].voxel_size[a] > 0.0 ? info[found].voxel_size[a] : 1.0;
+        gmin[a] = -0.5 * h;
+        gmax[a] = 0.5 * h;
+    }
+    return 1;
+}
+
 static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const char *path,
                                   const char *grid_name, int level_set_to_fog, wisp_volume *v,
                                   int *have_grid_bounds, double gmin[3], double gmax[3])
@@ -716,6 +745,15 @@ static wisp_status read_grid_file(const json_reader *r, const cJSON *jf, const c
     } else if (df3) {
         if ((st = volume_load_df3(v, full)))
             st = lib_fail(r, st, path);
+    } else if (vdb_grid_is_empty(r->ctx, full, grid_name, gmin, gmax)) {
+        /* A frame before anything was simulated (Mantaflow's first frames
+         * hold empty grids): an empty volume, one zero voxel on the grid's
+         * own voxel at the origin, so a sequence renders its background
+         * there instead of refusing the frame. */
+        const float zero = 0.0f;
+        if ((st = volume_set_grid(v, 1, 1, 1, &zero)))
+            st = lib_fail(r, st, path);
+        *have_grid_bounds = 1;
     } else {
         wisp_grid *g = NULL;
         wisp_vdb_read_options o = {sizeof o, grid_name, level_set_to_fog};
