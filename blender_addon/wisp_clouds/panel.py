@@ -1,6 +1,8 @@
-"""The wisp panel in Properties > Data (Volume objects): model
-parameters from the library's tables, macro shapes, optics, resolutions,
-time, and the last bake's time and error; or why the library did not load."""
+"""The wisp panel in Properties > Data (Volume objects): the model and its
+density and edge parameters from the library's tables, or why the library
+did not load, with sub-panels that fold: shape (macro shapes and bounds),
+noise, motion (time and wind), optics and bake (resolutions, the last
+bake's time, Render preview)."""
 
 import bpy
 
@@ -12,7 +14,45 @@ class WISP_UL_shapes(bpy.types.UIList):
         layout.label(text="%s %d" % (item.type.capitalize(), index), icon="META_BALL")
 
 
+# The model parameters by sub-panel: the noise and the motion rows by name
+# (the noise rows are the models' shared ones, density_util.h); every other
+# parameter shapes the density and its edges and sits in the main panel.
+NOISE_PARAMS = ("seed", "basis", "frequency", "octaves", "lacunarity", "gain", "power",
+                "turbulence_scale", "veins", "vein_frequency", "vein_amplitude", "noise_scale",
+                "detail_scale")
+MOTION_PARAMS = ("wind_x", "wind_y", "wind_z", "evolve", "rise_speed", "swirl")
+
+
+def param_groups(names):
+    """names (a model's parameters, in table order) split into the
+    panel's groups: {"edges": [...], "noise": [...], "motion": [...]};
+    every name lands in exactly one."""
+    groups = {"edges": [], "noise": [], "motion": []}
+    for n in names:
+        groups["noise" if n in NOISE_PARAMS else "motion" if n in MOTION_PARAMS else "edges"].append(n)
+    return groups
+
+
+def _wisp_volume(context):
+    ob = context.object
+    if ob is None or ob.type != "VOLUME" or not binding.available() or not ob.wisp.enabled:
+        return None
+    return ob
+
+
+def _draw_params(layout, p, group_name):
+    group = props.model_params(p)
+    if group is None:
+        return
+    col = layout.column(align=True)
+    for name in param_groups(type(group).wisp_params)[group_name]:
+        col.prop(group, name)
+
+
 class WISP_PT_volume(bpy.types.Panel):
+    """The main panel: the library's state, the model, and the parameters
+    that shape the density and its edges; the rest fold into sub-panels
+    below it, as Blender's own Properties editors do."""
     bl_label = "wisp"
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
@@ -39,16 +79,31 @@ class WISP_PT_volume(bpy.types.Panel):
             layout.label(text="Not a wisp volume: use Add > Volume > wisp Cloud / Steam.")
             return
         layout.prop(p, "model")
-        group = props.model_params(p)
-        col = layout.column(align=True)
-        if group is not None:
-            for name in type(group).wisp_params:
-                col.prop(group, name)
-        layout.prop(p, "time")
-        layout.prop(p, "use_scene_time")
+        _draw_params(layout, p, "edges")
+        if p.bake_error:
+            err = layout.box()
+            err.alert = True
+            for line in _wrap(p.bake_error, 60):
+                err.label(text=line, icon="ERROR")
 
-        box = layout.box()
-        box.label(text="Macro shape")
+
+class _WispSubPanel:
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "data"
+    bl_parent_id = "WISP_PT_volume"
+
+    @classmethod
+    def poll(cls, context):
+        return _wisp_volume(context) is not None
+
+
+class WISP_PT_shape(_WispSubPanel, bpy.types.Panel):
+    bl_label = "Shape"
+
+    def draw(self, context):
+        p = context.object.wisp
+        box = self.layout
         row = box.row()
         row.template_list("WISP_UL_shapes", "", p, "shapes", p, "active_shape", rows=3)
         c = row.column(align=True)
@@ -64,8 +119,31 @@ class WISP_PT_volume(bpy.types.Panel):
         box.prop(p, "bounds_max")
         box.prop(p, "bounds_shape")
 
-        box = layout.box()
-        box.label(text="Optics")
+
+class WISP_PT_noise(_WispSubPanel, bpy.types.Panel):
+    bl_label = "Noise"
+
+    def draw(self, context):
+        _draw_params(self.layout, context.object.wisp, "noise")
+
+
+class WISP_PT_motion(_WispSubPanel, bpy.types.Panel):
+    bl_label = "Motion"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        p = context.object.wisp
+        self.layout.prop(p, "time")
+        self.layout.prop(p, "use_scene_time")
+        _draw_params(self.layout, p, "motion")
+
+
+class WISP_PT_optics(_WispSubPanel, bpy.types.Panel):
+    bl_label = "Optics"
+
+    def draw(self, context):
+        p = context.object.wisp
+        box = self.layout
         box.prop(p, "absorption")
         box.prop(p, "scattering_color")
         box.prop(p, "scattering")
@@ -78,8 +156,14 @@ class WISP_PT_volume(bpy.types.Panel):
                 box.prop(group, name)
         box.label(text="Cycles anisotropy: %.3f" % material.anisotropy(p))
 
-        box = layout.box()
-        box.label(text="Bake")
+
+class WISP_PT_bake(_WispSubPanel, bpy.types.Panel):
+    bl_label = "Bake"
+
+    def draw(self, context):
+        ob = context.object
+        p = ob.wisp
+        box = self.layout
         box.prop(p, "live_preview")
         box.prop(p, "preview_res")
         box.prop(p, "final_res")
@@ -98,11 +182,6 @@ class WISP_PT_volume(bpy.types.Panel):
             box.label(text="%d bounces (Cycles' Volume bounces %d + 1)" % (b + 1, b))
         box.operator("wisp.render_preview")
         box.label(text="Last bake: %.0f ms" % p.bake_ms)
-        if p.bake_error:
-            err = box.box()
-            err.alert = True
-            for line in _wrap(p.bake_error, 60):
-                err.label(text=line, icon="ERROR")
         box.prop(context.scene.wisp_settings, "cache_dir")
 
 
@@ -148,4 +227,5 @@ def menu_add(self, context):
     self.layout.operator("wisp.add_steam", text="wisp Steam", icon="OUTLINER_OB_VOLUME")
 
 
-classes = (WISP_UL_shapes, WISP_PT_volume, WISP_PT_render)
+classes = (WISP_UL_shapes, WISP_PT_volume, WISP_PT_shape, WISP_PT_noise, WISP_PT_motion,
+           WISP_PT_optics, WISP_PT_bake, WISP_PT_render)

@@ -20,7 +20,7 @@ Model = namedtuple("Model", "name help params flags", defaults=(frozenset(),))
 Model.__doc__ = """A model: name, help, parameter table and what it takes (flags, a subset
 of {"primitives", "grid", "cacheable"}: wisp_model_flags)."""
 
-_FLAG_NAMES = {1: "primitives", 2: "grid", 4: "cacheable"}
+_FLAG_NAMES = {1: "primitives", 2: "grid", 4: "cacheable", 8: "map"}
 
 
 def model_names():
