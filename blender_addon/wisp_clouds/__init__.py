@@ -19,9 +19,10 @@ bl_info = {
 import bpy
 
 from . import props, bake, handlers, ops, panel, export_pov, cluster, foreign  # binding loads via props
-from . import cloud_types
+from . import cloud_types, presets
 
-_classes = ops.classes + cluster.classes + export_pov.classes + panel.classes + cloud_types.classes
+_classes = (ops.classes + cluster.classes + export_pov.classes + presets.classes + panel.classes +
+            cloud_types.classes)
 
 
 def register():
@@ -29,6 +30,7 @@ def register():
     # carry no model parameters and the panel shows binding.error.
     props.register()
     foreign.register()
+    presets.register()
     for cls in _classes:
         bpy.utils.register_class(cls)
     cloud_types.register()

@@ -6,7 +6,7 @@ bake's time, Render preview)."""
 
 import bpy
 
-from . import binding, cluster, material, props, scene_dict
+from . import binding, cluster, material, presets, props, scene_dict
 
 
 class WISP_UL_shapes(bpy.types.UIList):
@@ -62,6 +62,10 @@ class WISP_PT_volume(bpy.types.Panel):
     def poll(cls, context):
         ob = context.object
         return ob is not None and ob.type == "VOLUME"
+
+    def draw_header_preset(self, context):
+        if _wisp_volume(context) is not None:
+            presets.draw_header(self, context)
 
     def draw(self, context):
         layout = self.layout
