@@ -47,6 +47,8 @@ typedef struct side_file {
     double scale;
     double min[3], max[3];
     long pad;
+    int has_matrix;   /* a transformed volume's bake: its placement, world = matrix own */
+    double matrix[16];
 } side_file;
 
 static int vec3_of(const cJSON *o, const char *key, double v[3])
@@ -91,6 +93,19 @@ static void read_side_file(const char *df3, side_file *sf)
         sf->ok = 1;
         for (int a = 0; a < 3; a++)
             sf->ok &= sf->min[a] < sf->max[a];
+        const cJSON *t = cJSON_GetObjectItemCaseSensitive(j, "transform");
+        const cJSON *m = cJSON_IsObject(t) ? cJSON_GetObjectItemCaseSensitive(t, "matrix") : NULL;
+        if (t) {
+            int good = cJSON_IsArray(m) && cJSON_GetArraySize(m) == 16;
+            for (int i = 0; good && i < 16; i++) {
+                const cJSON *x = cJSON_GetArrayItem(m, i);
+                good = cJSON_IsNumber(x) && isfinite(x->valuedouble);
+                if (good)
+                    sf->matrix[i] = x->valuedouble;
+            }
+            sf->has_matrix = good;
+            sf->ok &= good; /* a transform that does not read is not wisp's record */
+        }
     }
     cJSON_Delete(j);
 }
@@ -361,6 +376,14 @@ int cmd_info(int argc, char **argv)
                 printf(", \"max\": ");
                 cli_json_vec3(stdout, sf.max);
                 printf("}");
+                if (sf.has_matrix) {
+                    printf(", \"transform\": {\"matrix\": [");
+                    for (int i = 0; i < 16; i++) {
+                        printf(i ? ", " : "");
+                        cli_json_number(stdout, sf.matrix[i]);
+                    }
+                    printf("]}");
+                }
             }
             printf("}");
         }
@@ -391,7 +414,11 @@ int cmd_info(int argc, char **argv)
                    "               wisp bounds [%g, %g, %g] to [%g, %g, %g]\n",
                    sf.path, sf.scale, sf.pad, sf.min[0], sf.min[1], sf.min[2], sf.max[0], sf.max[1],
                    sf.max[2]);
-        else if (sf.present)
+        if (sf.ok && sf.has_matrix)
+            for (int r = 0; r < 3; r++)
+                printf("%s[%g, %g, %g, %g]\n", r ? "               " : "placed by      ",
+                       sf.matrix[4 * r], sf.matrix[4 * r + 1], sf.matrix[4 * r + 2], sf.matrix[4 * r + 3]);
+        if (!sf.ok && sf.present)
             printf("side file      %s exists but is not a wisp bake record (no scale, pad and "
                    "bounds)\n", sf.path);
     }

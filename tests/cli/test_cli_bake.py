@@ -247,6 +247,23 @@ def test_df3_side_file_records_scale_and_placement(tmp_path, uniform):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["u.df3", "u.df3.json", "u.json"]
 
 
+def test_df3_side_file_of_a_transformed_volume_shows_in_info(tmp_path):
+    # A transformed volume bakes in its own frame; the side file records the
+    # placement (world = matrix own) and wisp info prints it.
+    import math
+    scene = write_scene(tmp_path / "r.json", {"volumes": [{
+        "model": "uniform", "bounds": {"min": [0, 0, 0], "max": [1, 2, 1]},
+        "transform": {"rotate": [0, 0, 30], "translate": [1, 2, 3]}}]})
+    out = tmp_path / "r.df3"
+    r = run("bake", scene, "--res", 4, "-o", out, "--quiet")
+    assert r.returncode == 0, r.stderr
+    m = info(out)["side_file"]["transform"]["matrix"]
+    c, s = math.cos(math.radians(30)), math.sin(math.radians(30))
+    assert m == pytest.approx([c, -s, 0, 1, s, c, 0, 2, 0, 0, 1, 3, 0, 0, 0, 1], abs=1e-12)
+    text = run("info", out).stdout
+    assert "placed by" in text and "[0, 0, 1, 3]" in text, text
+
+
 def test_failed_bake_writes_no_side_file(tmp_path, uniform):
     out = tmp_path / "nodir" / "u.df3"
     r = run("bake", uniform, "--res", "2", "-o", out)
