@@ -33,6 +33,18 @@ def param_groups(names):
     return groups
 
 
+def preview_note(p):
+    """For a volume far larger than its voxels show (a cloud layer over
+    kilometres), the note that the viewport's grid is a reduced preview:
+    the voxel size it has and what bakes at full detail; "" otherwise."""
+    size = max(p.bounds_max[a] - p.bounds_min[a] for a in range(3))
+    voxel = size / max(1, p.preview_res)
+    if voxel < 10.0:
+        return ""
+    return "Viewport: a reduced preview, %.0f m voxels; Bake sequence bakes at %d" % (
+        voxel, p.final_res)
+
+
 def _wisp_volume(context):
     ob = context.object
     if ob is None or ob.type != "VOLUME" or not binding.available() or not ob.wisp.enabled:
@@ -83,6 +95,9 @@ class WISP_PT_volume(bpy.types.Panel):
             layout.label(text="Not a wisp volume: use Add > Volume > wisp Cloud / Steam.")
             return
         layout.prop(p, "model")
+        note = preview_note(p)
+        if note:
+            layout.label(text=note, icon="INFO")
         _draw_params(layout, p, "edges")
         if p.bake_error:
             err = layout.box()

@@ -44,4 +44,17 @@ for name in subs:
 bpy.ops.object.volume_add()
 T.check(not any(getattr(bpy.types, name).poll(bpy.context) for name in subs),
         "and none for a Volume that is not wisp's")
+
+# A cloud layer over kilometres says its viewport grid is a reduced preview;
+# a cloud of a few metres says nothing.
+cloud = next(o for o in bpy.data.objects if o.type == "VOLUME" and o.wisp.enabled)
+T.check(panel.preview_note(cloud.wisp) == "", "a cloud's panel has no preview note")
+T.check(bpy.ops.wisp.add_cloud_layer() == {"FINISHED"}, "add a cloud layer")
+layer = bpy.context.active_object
+note = panel.preview_note(layer.wisp)
+size = max(layer.wisp.bounds_max[a] - layer.wisp.bounds_min[a] for a in range(3))
+T.check("reduced preview" in note and "%.0f m voxels" % (size / layer.wisp.preview_res) in note,
+        "the layer's panel notes its reduced preview: %r" % note)
+T.check(layer.data.grids.is_loaded and layer.wisp.bake_error == "",
+        "and the layer's preview is baked (%.0f ms)" % layer.wisp.bake_ms)
 T.done()
