@@ -48,7 +48,8 @@ static int int_arg(const char *opt, const char *val, long lo, long hi, long *out
     return 1;
 }
 
-int cmd_render(int argc, char **argv)
+/* The verb, with room for the --merge-tiles names (tiles: argc slots). */
+static int render_verb(int argc, char **argv, const char **tiles)
 {
     const char *scene_path = NULL, *out_path = NULL;
     wisp_render_options opt;
@@ -62,12 +63,7 @@ int cmd_render(int argc, char **argv)
     const char *frames_arg = NULL, *tile_arg = NULL;
     long frame_a = 0, frame_b = 0, tile_k = 0, tile_n = 0;
     int merge_tiles = 0, have_time = 0, have_fps = 0;
-    const char **tiles = calloc((size_t)argc, sizeof *tiles);
     size_t ntiles = 0;
-    if (!tiles) {
-        cli_error("render", "out of memory");
-        return CLI_FAIL;
-    }
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         long v;
@@ -371,9 +367,21 @@ int cmd_render(int argc, char **argv)
     }
     }
     free(frame_path);
-    free(tiles);
     wisp_image_destroy(img);
     wisp_scene_destroy(scene);
     wisp_context_destroy(ctx);
+    return rc;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    /* at most one tile name per argument; freed on every way out */
+    const char **tiles = calloc((size_t)argc, sizeof *tiles);
+    if (!tiles) {
+        cli_error("render", "out of memory");
+        return CLI_FAIL;
+    }
+    int rc = render_verb(argc, argv, tiles);
+    free(tiles);
     return rc;
 }

@@ -11,7 +11,7 @@
 # fuzz_<t> is a libFuzzer binary over a copy of the library compiled with
 # -fsanitize=fuzzer-no-link,address,undefined, and fuzz.run.<t> (label fuzz)
 # is a bounded run of WISP_FUZZ_SECONDS seconds from the seed corpus.
-set(WISP_FUZZ_TARGETS scene df3 params pfm png brick)
+set(WISP_FUZZ_TARGETS scene df3 params pfm png brick build)
 # The .vdb target needs the OpenVDB module (native/CMakeLists.txt).
 if(TARGET wisp_vdb)
   list(APPEND WISP_FUZZ_TARGETS vdb)
@@ -31,6 +31,7 @@ if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/data/bad)
   list(APPEND fuzz_extra_df3 ${PROJECT_SOURCE_DIR}/tests/data/bad)
 endif()
 set(fuzz_extra_params)
+set(fuzz_extra_build)
 set(fuzz_extra_brick)
 if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/tests/data/bad)
   list(APPEND fuzz_extra_brick ${PROJECT_SOURCE_DIR}/tests/data/bad)
