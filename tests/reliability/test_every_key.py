@@ -13,6 +13,7 @@ import copy
 import glob
 import json
 import os
+import re
 
 import pytest
 
@@ -22,13 +23,14 @@ SCENES = sorted(glob.glob(os.path.join(SOURCE_DIR, "examples", "*.json")) +
                 glob.glob(os.path.join(SOURCE_DIR, "tests", "povray", "scenes", "*.json")))
 
 # Keys that take a second JSON type on purpose (docs/scene-format.md): the
-# wrong-type variant of these may be accepted.
+# wrong-type variant of these may be accepted.  "volumes[]" stands for any
+# volume.
 TWO_FORMS = {
     "march.multiple_scattering",     # true/false or {"res", "paths"}
     "march.cache",                   # "auto", a number, or false
     "march.step",                    # "auto" or a length
     "background",                    # a colour or {"sky": ...}
-    "volumes[0].shape",              # primitives, or {"generate": TYPE, ...}
+    "volumes[].shape",               # primitives, or {"generate": TYPE, ...}
 }
 
 
@@ -121,7 +123,7 @@ def test_hostile_key(tmp_path, scene, path, what, bad):
     else:
         want = path
     if r.rc == 0:
-        assert what != "an unknown key" and path in TWO_FORMS, \
+        assert what != "an unknown key" and re.sub(r"^volumes\[\d+\]", "volumes[]", path) in TWO_FORMS, \
             "%s as %s was accepted (%s)" % (path, what, os.path.basename(scene))
         return
     assert r.rc == 2, r
