@@ -14,11 +14,13 @@ if(TARGET wisp_cli)
     set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 300
       ENVIRONMENT "WISP_BIN=$<TARGET_FILE:wisp_cli>;WISP_LIB=$<TARGET_FILE:wisp>;WISP_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=2")
   endforeach()
-  # test_cli_vdb makes its data with pyopenvdb in the pytest process and
-  # drives only the wisp command: pyopenvdb aborts with the sanitizer tier's
-  # ASan runtime preloaded into python3 (OpenVDB and TBB are not
-  # instrumented), while the command it tests is instrumented on its own.
-  if(TEST cli.test_cli_vdb)
-    set_property(TEST cli.test_cli_vdb APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=")
-  endif()
+  # These make their data with pyopenvdb in the pytest process and drive
+  # only the wisp command: pyopenvdb aborts with the sanitizer tier's ASan
+  # runtime preloaded into python3 (OpenVDB and TBB are not instrumented),
+  # while the command they test is instrumented on its own.
+  foreach(t test_cli_vdb test_cli_fire test_cli_import_sequence)
+    if(TEST cli.${t})
+      set_property(TEST cli.${t} APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=")
+    endif()
+  endforeach()
 endif()
