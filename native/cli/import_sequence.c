@@ -122,7 +122,8 @@ int import_sequence_list(const char *pattern, import_sequence *seq)
         errno = ENOMEM;
         return rc;
     }
-    qsort(seq->frames, seq->count, sizeof *seq->frames, by_number);
+    if (seq->count) /* no frames: frames may be NULL, which qsort must not get */
+        qsort(seq->frames, seq->count, sizeof *seq->frames, by_number);
     return 0;
 }
 
