@@ -19,7 +19,7 @@ int cli_tile_source(const char *verb, const char *scene_path, const wisp_render_
                     uint64_t *out)
 {
     char settings[160];
-    snprintf(settings, sizeof settings, "render %d %d %d %d %ld %.17g", opt->width, opt->height, opt->spp,
+    snprintf(settings, sizeof settings, "render %zu %zu %d %d %ld %.17g", opt->width, opt->height, opt->spp,
              (int)opt->integrator, seed, opt->time);
     return cli_scene_fingerprint(verb, scene_path, settings, out);
 }

@@ -149,9 +149,9 @@ int cmd_export_pov(int argc, char **argv)
                 return CLI_USAGE;
             }
             if (a[2] == 'w')
-                opt.width = (int)l;
+                opt.width = (size_t)l;
             else
-                opt.height = (int)l;
+                opt.height = (size_t)l;
         } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
             quiet = 1;
         } else if (a[0] == '-' && a[1]) {

@@ -274,7 +274,7 @@ int cmd_import(int argc, char **argv)
         size_t n = 0;
         wisp_model_param_count("grid", &n);
         for (size_t i = 0; i < n; i++) {
-            wisp_param_info p;
+            wisp_param_info p = {.size = sizeof p};
             if (wisp_model_param_info("grid", i, &p) == WISP_STATUS_OK && !strcmp(p.name, "density") &&
                 (density < p.min_value || density > p.max_value)) {
                 cli_error(verb, "--density %g: outside the grid model's range %g to %g", density, p.min_value,
@@ -326,6 +326,7 @@ int cmd_import(int argc, char **argv)
         for (size_t k = 0; k < seq.count; k++) {
             const char *fp = seq.frames[k].path;
             wisp_vdb_grid_info info[64];
+            info[0].size = sizeof info[0];
             size_t cnt = 0, named = 0, empty = 0;
             if ((s = wisp_vdb_list_grids(ctx, fp, info, 64, &cnt))) {
                 rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);

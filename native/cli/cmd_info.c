@@ -253,6 +253,7 @@ int cmd_info(int argc, char **argv)
     size_t same_name = 0;
     wisp_status s;
     if (vdb) {
+        gi[0].size = sizeof gi[0];
         s = wisp_vdb_list_grids(ctx, path, gi, INFO_MAX_GRIDS, &count);
         if (s) {
             int rc = cli_status_exit(verb, ctx, s == WISP_STATUS_IO ? WISP_STATUS_PARSE : s);

@@ -72,7 +72,7 @@ static void print_table(const char *model, const char *help)
     /* Column widths from the contents. */
     int w[6] = {4, 4, 7, 3, 3, 4};
     for (size_t i = 0; i < count; i++) {
-        wisp_param_info p;
+        wisp_param_info p = {.size = sizeof p};
         char b[3][40];
         if (wisp_model_param_info(model, i, &p))
             continue;
@@ -88,7 +88,7 @@ static void print_table(const char *model, const char *help)
     printf("  %-*s  %-*s  %-*s  %-*s  %-*s  %-*s  %s\n", w[0], "name", w[1], "type", w[2], "default", w[3],
            "min", w[4], "max", w[5], "unit", "help");
     for (size_t i = 0; i < count; i++) {
-        wisp_param_info p;
+        wisp_param_info p = {.size = sizeof p};
         char b[3][40];
         if (wisp_model_param_info(model, i, &p))
             continue;
@@ -111,7 +111,7 @@ static void print_json_model(const char *model, const char *help)
     cli_json_string(stdout, help ? help : "");
     printf(",\n     \"params\": [");
     for (size_t i = 0; i < count; i++) {
-        wisp_param_info p;
+        wisp_param_info p = {.size = sizeof p};
         if (wisp_model_param_info(model, i, &p))
             continue;
         printf("%s\n       {\"name\": ", i ? "," : "");

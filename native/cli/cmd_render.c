@@ -81,9 +81,9 @@ static int render_verb(int argc, char **argv, const char **tiles)
             if (!int_arg(a, val, 1, !strcmp(a, "--spp") ? 4096 : 16384, &v))
                 return CLI_USAGE;
             if (a[2] == 'w')
-                opt.width = (int)v;
+                opt.width = (size_t)v;
             else if (a[2] == 'h')
-                opt.height = (int)v;
+                opt.height = (size_t)v;
             else
                 opt.spp = (int)v;
             i++;
@@ -319,7 +319,7 @@ static int render_verb(int argc, char **argv, const char **tiles)
     } else if (tile_arg) {
         size_t w, h;
         wisp_scene_image_size(scene, &w, &h);
-        h = opt.height ? (size_t)opt.height : h;
+        h = opt.height ? opt.height : h;
         size_t r0, r1;
         if (wisp_brick_range(ctx, (size_t)h, (int)tile_k, (int)tile_n, &r0, &r1)) {
             cli_error("render", "--tile %s: %s", tile_arg, wisp_context_last_error(ctx));

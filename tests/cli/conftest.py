@@ -46,7 +46,7 @@ def df3_values(path):
 
 
 class ParamInfo(ctypes.Structure):
-    _fields_ = [("name", ctypes.c_char_p), ("type", ctypes.c_int),
+    _fields_ = [("size", ctypes.c_size_t), ("name", ctypes.c_char_p), ("type", ctypes.c_int),
                 ("default_value", ctypes.c_double), ("min_value", ctypes.c_double),
                 ("max_value", ctypes.c_double), ("unit", ctypes.c_char_p),
                 ("help", ctypes.c_char_p)]
@@ -80,6 +80,7 @@ def model_tables():
         rows = []
         for k in range(n.value):
             p = ParamInfo()
+            p.size = ctypes.sizeof(p)
             assert lib.wisp_model_param_info(name, k, ctypes.byref(p)) == 0
             rows.append({"name": p.name.decode(), "type": ["float", "int", "bool", "enum"][p.type],
                          "default": p.default_value, "min": p.min_value, "max": p.max_value,

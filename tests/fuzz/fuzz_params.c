@@ -149,7 +149,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (int ops = 0; r.n && ops < 64; ops++) {
         unsigned op = rd_byte(&r) % 7;
         if (op <= 1 && count) {
-            wisp_param_info info;
+            wisp_param_info info = {.size = sizeof info};
             FUZZ_ASSERT(wisp_model_param_info(model, rd_byte(&r) % count, &info) == WISP_STATUS_OK);
             double val = op == 0 ? rd_raw(&r) : rd_value(&r, &info);
             wisp_status s = wisp_volume_set_param(v, info.name, val);
@@ -172,7 +172,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_ASSERT_MESSAGE(ctx, s);
             if (s == WISP_STATUS_OK) {
                 size_t i;
-                wisp_param_info info;
+                wisp_param_info info = {.size = sizeof info};
                 for (i = 0; i < count; i++)
                     if (wisp_model_param_info(model, i, &info) == WISP_STATUS_OK && !strcmp(info.name, name))
                         break;
@@ -222,7 +222,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_ASSERT_MESSAGE(ctx, c);
     fuzz_log(ctx, "commit", c);
     if (c == WISP_STATUS_OK) {
-        wisp_param_info first;
+        wisp_param_info first = {.size = sizeof first};
         if (count && wisp_model_param_info(model, 0, &first) == WISP_STATUS_OK)
             FUZZ_ASSERT(wisp_volume_set_param(v, first.name, first.default_value) != WISP_STATUS_OK);
         fuzz_probe_volume(ctx, v, 0.0);

@@ -20,7 +20,7 @@ int main(void)
             return 1;
         printf("%s\n", model);
         for (size_t i = 0; i < n; i++) {
-            wisp_param_info info;
+            wisp_param_info info = {.size = sizeof info};
             if (wisp_model_param_info(model, i, &info) != WISP_STATUS_OK)
                 return 1;
             printf("%s\n", info.name);
@@ -47,7 +47,7 @@ int main(void)
             return 1;
         printf("%s\n", ph.name);
         for (size_t i = 0; i < ph.param_count; i++) {
-            wisp_param_info info;
+            wisp_param_info info = {.size = sizeof info};
             if (wisp_phase_param_info(k, i, &info) != WISP_STATUS_OK)
                 return 1;
             printf("%s\n", info.name);

@@ -72,7 +72,7 @@ static void test_param_tables(void)
         size_t n = 0;
         CHECK(wisp_model_param_count(name, &n) == WISP_STATUS_OK && n > 0);
         for (size_t i = 0; i < n; i++) {
-            wisp_param_info p;
+            wisp_param_info p = {.size = sizeof p};
             CHECK(wisp_model_param_info(name, i, &p) == WISP_STATUS_OK);
             CHECK(p.min_value <= p.default_value && p.default_value <= p.max_value);
             CHECK(p.help && strlen(p.help) > 10 && p.unit);
@@ -86,7 +86,7 @@ static void test_param_tables(void)
             CHECK_OK(ctx, wisp_volume_set_param(v, p.name, p.default_value));
             wisp_volume_destroy(v);
         }
-        wisp_param_info p;
+        wisp_param_info p = {.size = sizeof p};
         CHECK(wisp_model_param_info(name, n, &p) == WISP_STATUS_INVALID_ARGUMENT);
     }
     CHECK(wisp_model_name(5) == NULL);

@@ -30,7 +30,8 @@ typedef struct worker {
     const wisp_scene *scene;
     wisp_context *ctx;
     pthread_barrier_t *barrier;
-    int width, spp;
+    size_t width;
+    int spp;
     const char *expect; /* the message this thread's failure gives */
     int mismatches;
     int statuses_ok;
@@ -90,8 +91,8 @@ int main(void)
         return check_summary();
     pthread_barrier_t barrier;
     pthread_barrier_init(&barrier, NULL, 2);
-    worker a = {scene, ctx, &barrier, -1, 0,
-                "render: width and height must be positive (0 keeps the scene's), got -1 x 0",
+    worker a = {scene, ctx, &barrier, 70000, 0,
+                "render: width and height must be 0..65536 (0 keeps the scene's), got 70000 x 0",
                 0, 0, ""};
     worker b = {scene, ctx, &barrier, 0, 70000, "render: spp 70000 is outside 1..65536", 0, 0, ""};
     pthread_t ta, tb;
@@ -118,11 +119,11 @@ int main(void)
     /* And this thread's own failure is its own to read. */
     wisp_render_options opt;
     wisp_render_options_default(&opt);
-    opt.height = -3;
+    opt.height = 70000;
     wisp_image *im = NULL;
     CHECK(wisp_render(scene, &opt, NULL, NULL, &im) == WISP_STATUS_INVALID_ARGUMENT);
     CHECK(strcmp(wisp_context_last_error(ctx),
-                 "render: width and height must be positive (0 keeps the scene's), got 0 x -3") == 0);
+                 "render: width and height must be 0..65536 (0 keeps the scene's), got 0 x 70000") == 0);
     wisp_scene_destroy(scene);
     wisp_context_destroy(ctx);
     return check_summary();

@@ -194,7 +194,7 @@ int main(void)
     wisp_phase_info small = {.size = sizeof small - 1};
     CHECK(wisp_phase_get_info(0, &small) == WISP_STATUS_INVALID_ARGUMENT);
     size_t ihg = phase_kind_index(&phase_hg);
-    wisp_param_info pi;
+    wisp_param_info pi = {.size = sizeof pi};
     CHECK(wisp_phase_param_info(ihg, 0, &pi) == WISP_STATUS_OK && !strcmp(pi.name, "g") &&
           pi.default_value == (double)0.3f);
     CHECK(wisp_phase_param_info(ihg, 1, &pi) == WISP_STATUS_INVALID_ARGUMENT);

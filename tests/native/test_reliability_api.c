@@ -341,7 +341,7 @@ static void test_scene_api(wisp_context *ctx)
     wisp_render_options o;
     wisp_render_options_default(&o);
     wisp_image *img = NULL;
-    o.width = -4;
+    o.width = 65537;
     CHECK_FAILS(ctx, wisp_render(s, &o, NULL, NULL, &img), WISP_STATUS_INVALID_ARGUMENT);
     wisp_render_options_default(&o);
     o.spp = -1;

@@ -130,7 +130,7 @@ int main(void)
     /* Bad overrides are refused with a message. */
     wisp_render_options opt;
     wisp_render_options_default(&opt);
-    opt.width = -3;
+    opt.width = 70000; /* above the 65536 pixels a side may have */
     CHECK(wisp_render(s, &opt, NULL, NULL, &im) == WISP_STATUS_INVALID_ARGUMENT && im == NULL);
     CHECK(strstr(wisp_context_last_error(ctx), "width") != NULL);
     CHECK(wisp_render(NULL, NULL, NULL, NULL, &im) == WISP_STATUS_INVALID_ARGUMENT);

@@ -48,7 +48,7 @@ static void test_smallest(wisp_context *ctx)
     CHECK_OK(ctx, wisp_model_param_count("cloud", &n));
     CHECK(n > 0);
     for (size_t i = 0; i < n; i++) {
-        wisp_param_info pi;
+        wisp_param_info pi = {.size = sizeof pi};
         double v = -12345;
         CHECK_OK(ctx, wisp_model_param_info("cloud", i, &pi));
         CHECK_OK(ctx, wisp_volume_get_param(wisp_scene_volume(s, 0), pi.name, &v));

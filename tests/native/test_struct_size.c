@@ -3,7 +3,9 @@
  * _default() function (or with size = sizeof) is read; size 0, a size
  * below the first version's and one above this library's are each refused
  * with INVALID_ARGUMENT and a message naming the struct, and nothing is
- * rendered, written or added.  (This is the first version with the field,
+ * rendered, written or added; the records the library fills (parameter
+ * rows, .vdb grid records) are refused the same way and left unwritten.
+ * Image sizes in the options are size_t, refused above 65536.  (This is the first version with the field,
  * so no smaller older size exists yet to test.) */
 #define _POSIX_C_SOURCE 200809L
 #include <stdio.h>
@@ -118,6 +120,71 @@ int main(void)
     CHECK(access(df3, F_OK) == 0);
     unlink(df3);
     wisp_grid_destroy(g);
+
+    /* size_t image sizes: 65536 pixels a side at most, in both options */
+    wisp_render_options_default(&o);
+    o.width = 65537;
+    im = NULL;
+    CHECK(wisp_render(scene, &o, NULL, NULL, &im) == WISP_STATUS_INVALID_ARGUMENT && im == NULL);
+    CHECK(mentions(ctx, "got 65537 x 0"));
+    wisp_pov_options_default(&po);
+    po.height = 65537;
+    CHECK(wisp_export_pov(scene, pov, &po, NULL, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(mentions(ctx, "image size 0x65537 is outside 0..65536"));
+    CHECK(access(pov, F_OK) != 0);
+
+    /* parameter rows: a bad size writes nothing; a good one gets the row
+     * (the uniform model's first row is its density, default 1) and keeps
+     * the caller's size */
+    size_t bad_rows[2] = {0, sizeof(wisp_param_info) + 8};
+    for (int i = 0; i < 2; i++) {
+        wisp_param_info pi;
+        memset(&pi, 0, sizeof pi);
+        pi.size = bad_rows[i];
+        CHECK(wisp_model_param_info("uniform", 0, &pi) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(pi.name == NULL && pi.size == bad_rows[i]);
+    }
+    wisp_param_info pi = {.size = sizeof pi};
+    CHECK(wisp_model_param_info("uniform", 0, &pi) == WISP_STATUS_OK);
+    CHECK(pi.size == sizeof pi && pi.name && !strcmp(pi.name, "density"));
+    CHECK(pi.default_value == 1.0 && pi.type == WISP_PARAM_FLOAT);
+    /* the first phase with a parameter: its row, and size 0 refused */
+    for (size_t k = 0; k < wisp_phase_count(); k++) {
+        wisp_phase_info ph = {.size = sizeof ph};
+        CHECK(wisp_phase_get_info(k, &ph) == WISP_STATUS_OK);
+        if (ph.param_count == 0)
+            continue;
+        wisp_param_info pp;
+        memset(&pp, 0, sizeof pp);
+        CHECK(wisp_phase_param_info(k, 0, &pp) == WISP_STATUS_INVALID_ARGUMENT && !pp.name);
+        pp.size = sizeof pp;
+        CHECK(wisp_phase_param_info(k, 0, &pp) == WISP_STATUS_OK && pp.name && pp.size == sizeof pp);
+        break;
+    }
+
+    /* .vdb grid records: out[0].size is the records' size */
+    if (wisp_has_openvdb()) {
+        char vdb[256];
+        snprintf(vdb, sizeof vdb, "%s/g.vdb", dir);
+        wisp_grid *vg = NULL;
+        CHECK_OK(ctx, wisp_grid_create(ctx, 2, 2, 2, &vg));
+        wisp_grid_data(vg)[3] = 1.0f;
+        CHECK_OK(ctx, wisp_grid_write_vdb(vg, vdb));
+        wisp_grid_destroy(vg);
+        wisp_vdb_grid_info gi[2];
+        memset(gi, 0, sizeof gi);
+        size_t count = 99;
+        CHECK(wisp_vdb_list_grids(ctx, vdb, gi, 2, &count) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(mentions(ctx, "wisp_vdb_grid_info: size 0") && gi[0].name[0] == 0);
+        gi[0].size = sizeof gi[0];
+        CHECK_OK(ctx, wisp_vdb_list_grids(ctx, vdb, gi, 2, &count));
+        CHECK(count == 1 && gi[0].size == sizeof gi[0] && !strcmp(gi[0].name, "density"));
+        CHECK(gi[0].active_voxels == 1);
+        /* cap 0 needs no record */
+        CHECK_OK(ctx, wisp_vdb_list_grids(ctx, vdb, NULL, 0, &count));
+        CHECK(count == 1);
+        unlink(vdb);
+    }
 
     rmdir(dir);
     wisp_scene_destroy(scene);

@@ -224,8 +224,11 @@ typedef enum wisp_param_type {
     WISP_PARAM_ENUM = 3
 } wisp_param_type;
 
-/* One row of a model's parameter table.  Strings are static. */
+/* One row of a model's (or a phase function's) parameter table.  Strings
+ * are static.  The caller sets size; the library writes only that many
+ * bytes (size included, kept). */
 typedef struct wisp_param_info {
+    size_t size; /* the caller sets sizeof(wisp_param_info) */
     const char *name;
     wisp_param_type type;
     double default_value;
@@ -254,7 +257,8 @@ enum {
 WISP_API unsigned wisp_model_flags(size_t i);
 /* The number of parameters of a model; WISP_STATUS_INVALID_ARGUMENT for an
  * unknown model.  wisp_model_param_info copies row index (< count) of the
- * table; INVALID_ARGUMENT for an unknown model or index out of range.
+ * table; INVALID_ARGUMENT for an unknown model, index out of range, NULL
+ * out or an out->size this library does not know (wisp.h, "Conventions").
  * Neither sets a context message (they take no context). */
 WISP_API wisp_status wisp_model_param_count(const char *model, size_t *count);
 WISP_API wisp_status wisp_model_param_info(const char *model, size_t index,
@@ -666,6 +670,7 @@ WISP_API bool wisp_has_openvdb(void);
 
 /* One grid of a .vdb file, as OpenVDB describes it (wisp_vdb_list_grids). */
 typedef struct wisp_vdb_grid_info {
+    size_t size; /* the caller sets sizeof(wisp_vdb_grid_info) in out[0] (see below) */
     char name[128];
     char value_type[32];  /* OpenVDB's name: "float", "double", "vec3s", "bool", ... */
     char grid_class[32];  /* "fog volume", "level set", "staggered" or "unknown" */
@@ -684,7 +689,10 @@ typedef struct wisp_vdb_grid_info {
 
 /* Describes every grid of a .vdb file, in file order: up to cap records into
  * out (may be NULL when cap is 0); *count gets the number of grids in the
- * file.  An empty grid is described, not refused.  Bad files fail as
+ * file.  With cap > 0, out[0].size is the size of every record and so the
+ * array's stride: each record written gets that many bytes, its size
+ * field set to it; a size the library does not know is
+ * WISP_STATUS_INVALID_ARGUMENT with a message.  An empty grid is described, not refused.  Bad files fail as
  * wisp_grid_read_vdb_grid does. */
 WISP_API wisp_status wisp_vdb_list_grids(wisp_context *ctx, const char *path,
                                          wisp_vdb_grid_info *out, size_t cap, size_t *count);
@@ -826,12 +834,13 @@ typedef struct wisp_image wisp_image;
 
 
 /* Overrides of the scene's settings; 0 / WISP_INTEGRATOR_SCENE keep them.
- * width, height: pixels (>= 0); spp: samples per pixel (0..65536; 1 puts
+ * width, height: pixels (0..65536); spp: samples per pixel (0..65536; 1 puts
  * each pixel's ray through its centre, as POV-Ray; more are stratified and
  * box-filtered).  docs/rendering.md describes both integrators. */
 typedef struct wisp_render_options {
     size_t size; /* sizeof(wisp_render_options), set by wisp_render_options_default */
-    int width, height, spp;
+    size_t width, height;
+    int spp;
     wisp_integrator integrator;
     double time; /* wisp time in seconds passed to every density (default 0) */
 } wisp_render_options;
@@ -969,7 +978,8 @@ typedef struct wisp_pov_options {
     int bits;     /* df3 bits: 8, 16 or 32 (default 16) */
     double time;  /* wisp time (default 0) */
     int frame;    /* -1: no frame number in names; otherwise appended as _NNNN */
-    int width, height; /* 0 = the scene's image size */
+    size_t width, height; /* pixels, 0..65536; 0 = the scene's image size (one of them 0:
+                           * that side follows the scene's aspect ratio) */
 } wisp_pov_options;
 
 /* Fills opt with the defaults: size, res 64, bits 16, time 0, frame -1, width and

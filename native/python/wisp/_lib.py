@@ -94,9 +94,9 @@ class GardnerDesc_t(Structure):
 
 
 class ParamInfo_t(Structure):
-    _fields_ = [("name", c_char_p), ("type", c_int), ("default_value", c_double),
-                ("min_value", c_double), ("max_value", c_double), ("unit", c_char_p),
-                ("help", c_char_p)]
+    _fields_ = [("size", c_size_t), ("name", c_char_p), ("type", c_int),
+                ("default_value", c_double), ("min_value", c_double), ("max_value", c_double),
+                ("unit", c_char_p), ("help", c_char_p)]
 
 
 class PhaseInfo_t(Structure):
@@ -141,7 +141,7 @@ class VdbReadOptions_t(Structure):
 
 
 class VdbGridInfo_t(Structure):
-    _fields_ = [("name", c_char * 128), ("value_type", c_char * 32), ("grid_class", c_char * 32),
+    _fields_ = [("size", c_size_t), ("name", c_char * 128), ("value_type", c_char * 32), ("grid_class", c_char * 32),
                 ("active_voxels", c_uint64), ("empty", c_int), ("index_min", c_int * 3),
                 ("index_max", c_int * 3), ("world_min", c_double * 3), ("world_max", c_double * 3),
                 ("voxel_size", c_double * 3), ("transform", c_char * 40), ("affine", c_int),
@@ -149,7 +149,7 @@ class VdbGridInfo_t(Structure):
 
 
 class RenderOptions_t(Structure):
-    _fields_ = [("size", c_size_t), ("width", c_int), ("height", c_int), ("spp", c_int),
+    _fields_ = [("size", c_size_t), ("width", c_size_t), ("height", c_size_t), ("spp", c_int),
                 ("integrator", c_int),
                 ("time", c_double)]
 
@@ -180,7 +180,7 @@ class OpticsDesc_t(Structure):
 class PovOptions_t(Structure):
     _fields_ = [("size", c_size_t), ("res", c_int), ("bits", c_int), ("time", c_double),
                 ("frame", c_int),
-                ("width", c_int), ("height", c_int)]
+                ("width", c_size_t), ("height", c_size_t)]
 
 
 D3 = c_double * 3

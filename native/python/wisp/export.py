@@ -13,6 +13,9 @@ def export_pov(scene, path, res=None, bits=None, time=None, frame=None, width=No
     lib = _lib.lib()
     o = _lib.PovOptions_t()
     lib.wisp_pov_options_default(ctypes.byref(o))
+    for k, v in (("width", width), ("height", height)):
+        if v is not None and int(v) < 0:
+            raise ValueError("export_pov: %s %d is negative (0 keeps the scene's)" % (k, int(v)))
     for k, v in (("res", res), ("bits", bits), ("time", time), ("frame", frame),
                  ("width", width), ("height", height)):
         if v is not None:

@@ -140,6 +140,7 @@ def vdb_grids(path, context=None):
     n = ctypes.c_size_t()
     _lib.lib().wisp_vdb_list_grids(ctx, _lib.cstr(path), None, 0, ctypes.byref(n))
     recs = (_lib.VdbGridInfo_t * max(1, n.value))()
+    recs[0].size = ctypes.sizeof(_lib.VdbGridInfo_t)
     _lib.lib().wisp_vdb_list_grids(ctx, _lib.cstr(path), recs, n.value, ctypes.byref(n))
     out = []
     for r in recs[:n.value]:

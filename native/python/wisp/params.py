@@ -35,6 +35,7 @@ def params(model):
     lib.wisp_model_param_count(_lib.cstr(model), ctypes.byref(n))
     out = []
     info = _lib.ParamInfo_t()
+    info.size = ctypes.sizeof(info)
     for i in range(n.value):
         lib.wisp_model_param_info(_lib.cstr(model), i, ctypes.byref(info))
         choices = []

@@ -29,6 +29,7 @@ def phases():
         rows = []
         for j in range(info.param_count):
             p = _lib.ParamInfo_t()
+            p.size = ctypes.sizeof(p)
             lib.wisp_phase_param_info(i, j, ctypes.byref(p))
             rows.append(ParamInfo(_lib.pystr(p.name), "float", p.default_value, p.min_value,
                                   p.max_value, _lib.pystr(p.unit) or "",

@@ -87,6 +87,9 @@ class Image(Handle):
 
 
 def _options(width, height, spp, integrator, time):
+    for k, v in (("width", width), ("height", height)):
+        if v and int(v) < 0:
+            raise ValueError("render: %s %d is negative (0 keeps the scene's)" % (k, int(v)))
     o = _lib.RenderOptions_t()
     _lib.lib().wisp_render_options_default(ctypes.byref(o))
     if width:

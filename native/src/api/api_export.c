@@ -53,9 +53,9 @@ wisp_status wisp_export_pov(const wisp_scene *scene, const char *path,
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
                          "%s: frame %d is outside -1..9999 (four digits in file names)", path,
                          o.frame);
-    if (o.width < 0 || o.height < 0 || o.width > 65536 || o.height > 65536)
+    if (o.width > 65536 || o.height > 65536)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: image size %dx%d is outside 0..65536", path, o.width, o.height);
+                         "%s: image size %zux%zu is outside 0..65536", path, o.width, o.height);
     for (size_t i = 0; i < scene->volume_count; i++)
         if (!scene->volumes[i].volume)
             return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: volume %zu has no model",

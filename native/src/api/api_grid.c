@@ -141,6 +141,13 @@ wisp_status wisp_grid_read_vdb(wisp_context *ctx, const char *path, wisp_grid **
 wisp_status wisp_vdb_list_grids(wisp_context *ctx, const char *path, wisp_vdb_grid_info *out,
                                 size_t cap, size_t *count)
 {
+    /* out[0].size is every record's size (the array's stride); this
+     * library knows one. */
+    if (cap > 0 && out && out[0].size != sizeof *out)
+        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "wisp_vdb_grid_info: size %zu is not a known size of the struct (%zu..%zu "
+                         "bytes): set out[0].size to sizeof(wisp_vdb_grid_info)",
+                         out[0].size, sizeof *out, sizeof *out);
     return vdb_grid_list(ctx, path, out, cap, count);
 }
 

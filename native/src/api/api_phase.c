@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "phase.h"
+#include "struct_size.h"
 #include "wisp/wisp.h"
 
 size_t wisp_phase_count(void) { return phase_kind_count; }
@@ -30,14 +31,9 @@ wisp_status wisp_phase_param_info(size_t index, size_t param, wisp_param_info *o
     if (!out || index >= phase_kind_count || param >= (size_t)phase_kinds[index]->nparams)
         return WISP_STATUS_INVALID_ARGUMENT;
     const phase_param *pr = &phase_kinds[index]->params[param];
-    out->name = pr->name;
-    out->type = WISP_PARAM_FLOAT;
-    out->default_value = pr->def;
-    out->min_value = pr->min;
-    out->max_value = pr->max;
-    out->unit = pr->unit;
-    out->help = pr->help;
-    return WISP_STATUS_OK;
+    const wisp_param_info row = {sizeof row, pr->name, WISP_PARAM_FLOAT, pr->def, pr->min,
+                                 pr->max,    pr->unit, pr->help};
+    return struct_size_write(NULL, "wisp_param_info", out, &row, sizeof row, sizeof row);
 }
 
 wisp_status wisp_phase_eval(size_t index, const double *params, size_t nparams, double alpha,

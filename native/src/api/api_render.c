@@ -13,6 +13,7 @@
 /* Largest supersampling the API accepts: more is never useful and the
  * per-pixel loop counts in int. */
 #define RENDER_MAX_SPP 65536
+#define RENDER_MAX_SIZE 65536 /* pixels per side, as wisp_scene_set_image */
 
 void wisp_render_options_default(wisp_render_options *opt)
 {
@@ -48,10 +49,10 @@ wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options 
                                      sizeof def)) != WISP_STATUS_OK)
         return s;
     opt = &def;
-    if (opt->width < 0 || opt->height < 0)
+    if (opt->width > RENDER_MAX_SIZE || opt->height > RENDER_MAX_SIZE)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "render: width and height must be positive (0 keeps the scene's), got %d x %d",
-                         opt->width, opt->height);
+                         "render: width and height must be 0..%d (0 keeps the scene's), got %zu x %zu",
+                         RENDER_MAX_SIZE, opt->width, opt->height);
     if (opt->spp < 0 || opt->spp > RENDER_MAX_SPP)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "render: spp %d is outside 1..%d",
                          opt->spp, RENDER_MAX_SPP);
@@ -61,8 +62,8 @@ wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options 
                          (int)opt->integrator);
     if (!isfinite(opt->time))
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "render: time must be finite");
-    int w = opt->width ? opt->width : scene->width;
-    int h = opt->height ? opt->height : scene->height;
+    int w = opt->width ? (int)opt->width : scene->width;
+    int h = opt->height ? (int)opt->height : scene->height;
     int spp = opt->spp ? opt->spp : (scene->spp > 0 ? scene->spp : 1);
     if (w <= 0 || h <= 0)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "image: size %d x %d is empty", w, h);

@@ -5,6 +5,7 @@
 #include "context.h"
 #include "density.h"
 #include "model_lookup.h"
+#include "struct_size.h"
 #include "volume.h"
 #include "xform.h"
 
@@ -32,7 +33,10 @@ wisp_status wisp_model_param_count(const char *model, size_t *count)
 
 wisp_status wisp_model_param_info(const char *model, size_t index, wisp_param_info *out)
 {
-    return model_lookup_param_info(model, index, out);
+    wisp_param_info row;
+    if (!out || model_lookup_param_info(model, index, &row) != WISP_STATUS_OK)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    return struct_size_write(NULL, "wisp_param_info", out, &row, sizeof row, sizeof row);
 }
 
 /* ---- volumes: volume.c ------------------------------------------------- */

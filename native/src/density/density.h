@@ -48,10 +48,22 @@ enum {
 #define DENSITY_PUBLIC_FLAGS                                                                 \
     (DENSITY_TAKES_PRIMITIVES | DENSITY_TAKES_GRID | DENSITY_CACHEABLE | DENSITY_TAKES_MAP)
 
+/* One row of a model's parameter table: the fields of wisp_param_info
+ * after its size (model_lookup.c copies a row out into a caller's). */
+typedef struct density_param_row {
+    const char *name;
+    wisp_param_type type;
+    double default_value;
+    double min_value;
+    double max_value;
+    const char *unit; /* "m", "1/m", "", ... */
+    const char *help; /* one line */
+} density_param_row;
+
 typedef struct density_model {
     const char *name;
     const char *help;
-    const wisp_param_info *params;
+    const density_param_row *params;
     size_t param_count;
     /* Per parameter, NULL or (for a WISP_PARAM_ENUM row) the names of its
      * values 0..max_value, NULL-terminated; NULL for none. */

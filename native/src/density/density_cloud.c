@@ -70,7 +70,7 @@ enum {
     CP_COUNT
 };
 
-static const wisp_param_info cloud_params[CP_COUNT] = {
+static const density_param_row cloud_params[CP_COUNT] = {
     [CP_DENSITY] = {"density", WISP_PARAM_FLOAT, 10.0, 0.0, 1e6, "1/m",
                     "density of the cloud's core"},
     DENSITY_NOISE_ROWS(CP_, "cloud", 0.0, "", "noise", "surface"),

@@ -76,7 +76,7 @@ enum {
     LP_COUNT
 };
 
-static const wisp_param_info layer_params[LP_COUNT] = {
+static const density_param_row layer_params[LP_COUNT] = {
     [LP_DENSITY] = {"density", WISP_PARAM_FLOAT, 0.05, 0.0, 1e6, "1/m",
                     "density inside a cloud's core (0.05/m: an optical depth of 50 per km)"},
     [LP_SEED] = {"seed", WISP_PARAM_INT, 0.0, 0.0, 4294967295.0, "",

@@ -71,7 +71,7 @@ enum {
     GP_COUNT
 };
 
-static const wisp_param_info gas_params[GP_COUNT] = {
+static const density_param_row gas_params[GP_COUNT] = {
     [GP_DENSITY] = {"density", WISP_PARAM_FLOAT, 8.0, 0.0, 1e6, "1/m",
                     "overall density scale: the densest gas has this density (times "
                     "turbulence_scale^power when turbulence_scale > 1)"},

@@ -35,7 +35,7 @@
 
 enum { G_DENSITY, G_INTERPOLATE, G_SAMPLING, G_COUNT };
 
-static const wisp_param_info grid_params[G_COUNT] = {
+static const density_param_row grid_params[G_COUNT] = {
     [G_DENSITY] = {"density", WISP_PARAM_FLOAT, 1.0, 0.0, 1e6, "1/m",
                    "multiplies the grid's values (a df3 reads as integer/max in [0, 1])"},
     [G_INTERPOLATE] = {"interpolate", WISP_PARAM_INT, 1.0, 0.0, 1.0, "",

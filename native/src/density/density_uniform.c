@@ -6,7 +6,7 @@
 
 enum { U_DENSITY, U_COUNT };
 
-static const wisp_param_info uniform_params[U_COUNT] = {
+static const density_param_row uniform_params[U_COUNT] = {
     [U_DENSITY] = {"density", WISP_PARAM_FLOAT, 1.0, 0.0, 1e6, "1/m",
                    "constant density inside the bounds (extinction per metre per unit of the "
                    "volume's optics)"},

@@ -30,7 +30,9 @@ wisp_status model_lookup_param_info(const char *model, size_t index, wisp_param_
     const density_model *m = density_model_find(model);
     if (!m || !out || index >= m->param_count)
         return WISP_STATUS_INVALID_ARGUMENT;
-    *out = m->params[index];
+    const density_param_row *r = &m->params[index];
+    *out = (wisp_param_info){sizeof *out, r->name,    r->type, r->default_value, r->min_value,
+                             r->max_value, r->unit, r->help};
     return WISP_STATUS_OK;
 }
 

@@ -126,7 +126,7 @@ wisp_status volume_set_param(wisp_volume *v, const char *name, double value)
                          "%s: unknown parameter '%s' (parameters: %s)", m->name,
                          name ? name : "(null)", names);
     }
-    const wisp_param_info *p = &m->params[i];
+    const density_param_row *p = &m->params[i];
     if (!isfinite(value))
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s.%s: %g is not a finite number",
                          m->name, p->name, value);

@@ -684,6 +684,7 @@ wisp_status vdb_list(const vdb_host *host, wisp_context *ctx, const char *path,
             const openvdb::GridBase &g = *(*grids)[gi];
             wisp_vdb_grid_info *r = &out[gi];
             memset(r, 0, sizeof *r);
+            r->size = sizeof *r;
             copy_name(r->name, sizeof r->name, g.getName());
             copy_name(r->value_type, sizeof r->value_type, g.valueType());
             copy_name(r->grid_class, sizeof r->grid_class, class_name(g));

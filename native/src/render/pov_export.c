@@ -974,12 +974,13 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                              const wisp_pov_options *opt, wisp_progress_fn progress, void *user)
 {
     wisp_context *ctx = scene->ctx;
-    int w = opt->width > 0 ? opt->width : scene->width;
-    int h = opt->height > 0 ? opt->height : scene->height;
-    if (opt->width > 0 && opt->height <= 0 && scene->width > 0)
-        h = (int)((double)scene->height * opt->width / scene->width + 0.5);
-    if (opt->height > 0 && opt->width <= 0 && scene->height > 0)
-        w = (int)((double)scene->width * opt->height / scene->height + 0.5);
+    /* opt's sizes are 0..65536 (api_export.c) */
+    int w = opt->width > 0 ? (int)opt->width : scene->width;
+    int h = opt->height > 0 ? (int)opt->height : scene->height;
+    if (opt->width > 0 && opt->height == 0 && scene->width > 0)
+        h = (int)((double)scene->height * (double)opt->width / scene->width + 0.5);
+    if (opt->height > 0 && opt->width == 0 && scene->height > 0)
+        w = (int)((double)scene->width * (double)opt->height / scene->height + 0.5);
     if (w <= 0 || h <= 0)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: image size %dx%d is not positive",
                          path, w, h);
