@@ -218,6 +218,52 @@ static void test_bad(void)
     CHECK(n > 0);
 }
 
+/* The look a generated shape is rendered with: the closed form from the
+ * type's billow (docs/models.md: b = billow h, frequency 2 / b,
+ * displacement 0.3 b, density 30 / b; to 1e-12 relative, a few roundings
+ * of doubles), and a scene file's generated cloud gets exactly those and
+ * the base wisp_cloud_type_base gives for its bounds. */
+static void test_look(void)
+{
+    double f = 0, d = 0, rho = 0;
+    CHECK_OK(ctx, wisp_cloud_type_params("cumulus_humilis", NULL, &f, &d, &rho));
+    /* 1200 x 1200 x 400 m, billow 0.6: b = 240 m */
+    CHECK_NEAR(f, 2.0 / 240.0, 1e-12 * f);
+    CHECK_NEAR(d, 72.0, 1e-12 * d);
+    CHECK_NEAR(rho, 0.125, 1e-12 * rho);
+    const double size[3] = {500, 300, 2000};
+    CHECK_OK(ctx, wisp_cloud_type_params("cumulonimbus", size, &f, NULL, &rho));
+    CHECK_NEAR(f, 2.0 / 200.0, 1e-12 * f); /* billow 0.1 of 2000 m */
+    CHECK_NEAR(rho, 30.0 / 200.0, 1e-12 * rho);
+    const double bad[3] = {100, 100, 0};
+    CHECK(wisp_cloud_type_params("cumulus_tallus", NULL, &f, &d, &rho) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(wisp_cloud_type_params("altocumulus", bad, &f, &d, &rho) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(wisp_cloud_type_base(5.0, 0.0, 20.0) == 0.25);
+    CHECK(wisp_cloud_type_base(-1.0, 0.0, 20.0) == 0.0);
+    CHECK(wisp_cloud_type_base(20.0, 0.0, 20.0) == 0.0);
+    CHECK(wisp_cloud_type_base(1.0, 2.0, 2.0) == 0.0);
+
+    const char *json = "{\"volumes\": [{\"name\": \"c\", \"model\": \"cloud\", \"shape\": "
+                       "{\"generate\": \"stratocumulus\", \"seed\": 7, \"size\": [900, 800, 300], "
+                       "\"center\": [0, 0, 40]}}]}";
+    wisp_scene *s = NULL;
+    CHECK_OK(ctx, wisp_scene_parse(ctx, json, NULL, "look", &s));
+    if (!s)
+        return;
+    const wisp_volume *v = wisp_scene_volume(s, 0);
+    const double sz[3] = {900, 800, 300};
+    CHECK_OK(ctx, wisp_cloud_type_params("stratocumulus", sz, &f, &d, &rho));
+    double got[4] = {0}, mn[3], mx[3];
+    CHECK_OK(ctx, wisp_volume_get_param(v, "frequency", &got[0]));
+    CHECK_OK(ctx, wisp_volume_get_param(v, "displacement", &got[1]));
+    CHECK_OK(ctx, wisp_volume_get_param(v, "density", &got[2]));
+    CHECK_OK(ctx, wisp_volume_get_param(v, "base", &got[3]));
+    wisp_volume_get_bounds(v, mn, mx);
+    CHECK(got[0] == f && got[1] == d && got[2] == rho);
+    CHECK(got[3] == wisp_cloud_type_base(40.0, mn[2], mx[2]) && got[3] > 0.0);
+    wisp_scene_destroy(s);
+}
+
 int main(void)
 {
     wisp_context_create(&ctx);
@@ -225,6 +271,7 @@ int main(void)
     for (size_t i = 0; i < sizeof wants / sizeof wants[0]; i++)
         test_type(&wants[i]);
     test_bad();
+    test_look();
     wisp_context_destroy(ctx);
     return check_summary();
 }

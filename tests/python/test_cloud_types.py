@@ -1,7 +1,9 @@
 """The binding's cloud types against the CLI's `wisp shapes` (the same
 library table and generator, so the same names, sizes and primitives, to
-the 17 digits the CLI prints), and a generated Volume bakes to the same
-bits as the scene file's {"generate": ...}."""
+the 17 digits the CLI prints), and a generated Volume, given the look the
+library's rule gives (cloud_type_params, cloud_type_base: the rule the
+scene reader uses), bakes to the same bits as the scene file's
+{"generate": ...}."""
 import json
 import subprocess
 
@@ -37,6 +39,26 @@ def test_bad_arguments():
         wisp.cloud_generate("cumulus_tallus")
     with pytest.raises(ValueError, match="size"):
         wisp.cloud_generate("altocumulus", size=(100, 0, 10))
+
+
+def test_look_is_the_library_rule():
+    """The closed form of docs/models.md (b = billow h; frequency 2 / b,
+    displacement 0.3 b, density 30 / b), to 1e-12 relative, through the
+    library's one rule; the base cut as the fraction of the bounds."""
+    p = wisp.cloud_type_params("cumulus_humilis", seed=9)  # 400 m high, billow 0.6
+    assert p["seed"] == 9
+    assert p["frequency"] == pytest.approx(2.0 / 240.0, rel=1e-12)
+    assert p["displacement"] == pytest.approx(72.0, rel=1e-12)
+    assert p["density"] == pytest.approx(30.0 / 240.0, rel=1e-12)
+    q = wisp.cloud_type_params("cumulonimbus", size=(500, 300, 2000))  # billow 0.1
+    assert q["frequency"] == pytest.approx(2.0 / 200.0, rel=1e-12)
+    with pytest.raises(ValueError, match="size"):
+        wisp.cloud_type_params("altocumulus", size=(100, 100, 0))
+    with pytest.raises(ValueError, match="cumulus_tallus"):
+        wisp.cloud_type_params("cumulus_tallus")
+    assert wisp.cloud_type_base(5.0, (0, 0, 0), (1, 1, 20)) == 0.25
+    assert wisp.cloud_type_base(-1.0, (0, 0, 0), (1, 1, 20)) == 0.0
+    assert wisp.cloud_type_base(1.0, (0, 0, 2), (1, 1, 2)) == 0.0
 
 
 def test_volume_bakes_as_the_scene(ctx):

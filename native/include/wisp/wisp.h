@@ -461,6 +461,21 @@ WISP_API wisp_status wisp_cloud_type_get_info(size_t index, wisp_cloud_type_info
 WISP_API wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double size[3],
                                          const double center[3], wisp_primitive *out, size_t cap,
                                          size_t *count);
+/* The cloud model's parameters a scene file sets for a generated shape of
+ * type and envelope size (NULL: the type's default size) where its
+ * "params" do not name them (docs/models.md): with the billow size
+ * b = billow size[2], frequency 2 / b (1/m), displacement 0.3 b (m) and
+ * density 30 / b (1/m); the noise seed is the shape's seed.  Each out
+ * pointer may be NULL.  INVALID_ARGUMENT for an unknown type or a size
+ * that is not finite and > 0.  No context. */
+WISP_API wisp_status wisp_cloud_type_params(const char *type, const double size[3],
+                                            double *frequency, double *displacement,
+                                            double *density);
+/* The cloud model's "base" a scene file sets for a generated shape standing
+ * on the plane z = base_z in bounds from min_z to max_z: the plane's
+ * fraction (base_z - min_z) / (max_z - min_z) of their height when it lies
+ * strictly inside them, else 0 (no cut; also for NaN or empty bounds). */
+WISP_API double wisp_cloud_type_base(double base_z, double min_z, double max_z);
 /* Grid model: copies an nx x ny x nz grid (x fastest) mapped onto the bounds.
  * Values must be finite and >= 0 (the message names the first bad index);
  * a zero dimension gives density 0 everywhere, as POV-Ray.  Sampling follows

@@ -64,17 +64,24 @@ def cloud_generate(type, seed=0, size=None, center=(0.0, 0.0, 0.0)):
 
 def cloud_type_params(type, seed=0, size=None):
     """The parameters a scene sets for a generated shape that its "params"
-    do not name (docs/models.md): the noise seed, and from the billow size
-    b = billow h: frequency 2 / b, displacement 0.3 b, density 30 / b."""
+    do not name (docs/models.md): the noise seed, and frequency,
+    displacement and density from the type's billow size, as the library's
+    wisp_cloud_type_params gives them. Raises ValueError for an unknown type
+    or a size not > 0."""
     t = _type(type)
-    h = float((size if size is not None else t.default_size)[2])
-    b = t.billow * h
-    return {"seed": int(seed), "frequency": 2.0 / b, "displacement": 0.3 * b,
-            "density": 30.0 / b}
+    size = tuple(float(v) for v in (size if size is not None else t.default_size))
+    if len(size) != 3 or not all(v > 0 for v in size):
+        raise ValueError("cloud size must be three numbers > 0, got %r" % (size,))
+    freq, disp, dens = c_double(), c_double(), c_double()
+    _lib.lib().wisp_cloud_type_params(t.name.encode(), byref((c_double * 3)(*size)), byref(freq),
+                                      byref(disp), byref(dens))
+    return {"seed": int(seed), "frequency": freq.value, "displacement": disp.value,
+            "density": dens.value}
 
 
 def cloud_type_base(base_z, bounds_min, bounds_max):
     """The cloud model's "base" for a base plane at base_z in these bounds:
-    its fraction of the bounds' height (0 when outside them: no cut)."""
-    f = (base_z - bounds_min[2]) / (bounds_max[2] - bounds_min[2])
-    return f if 0.0 < f < 1.0 else 0.0
+    its fraction of the bounds' height (0 when outside them: no cut), as
+    the library's wisp_cloud_type_base gives it."""
+    return _lib.lib().wisp_cloud_type_base(float(base_z), float(bounds_min[2]),
+                                           float(bounds_max[2]))

@@ -35,3 +35,29 @@ wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double si
     cloud_type_generate((size_t)t, seed, size, center, out, cap, count);
     return WISP_STATUS_OK;
 }
+
+wisp_status wisp_cloud_type_params(const char *type, const double size[3], double *frequency,
+                                   double *displacement, double *density)
+{
+    int t = cloud_type_find(type);
+    if (t < 0)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    const double *sz = size ? size : cloud_type_at((size_t)t)->default_size;
+    for (int a = 0; a < 3; a++)
+        if (!(sz[a] > 0.0) || !isfinite(sz[a]))
+            return WISP_STATUS_INVALID_ARGUMENT;
+    cloud_type_look look;
+    cloud_type_params((size_t)t, sz, &look);
+    if (frequency)
+        *frequency = look.frequency;
+    if (displacement)
+        *displacement = look.displacement;
+    if (density)
+        *density = look.density;
+    return WISP_STATUS_OK;
+}
+
+double wisp_cloud_type_base(double base_z, double min_z, double max_z)
+{
+    return cloud_type_base(base_z, min_z, max_z);
+}

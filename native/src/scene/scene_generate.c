@@ -87,12 +87,13 @@ wisp_status scene_read_generated_shape(const json_reader *r, const cJSON *jsh, c
     free(prims);
     if (st)
         return jr_fail(r, st, path, "%s", status_text(st));
-    const double b = info.billow * size[2];
+    cloud_type_look look;
+    cloud_type_params((size_t)type, size, &look);
     if ((st = set_default(v, jparams, "seed", seed)) ||
-        (st = set_default(v, jparams, "frequency", 2.0 / b)) ||
-        (st = set_default(v, jparams, "displacement", 0.3 * b)) ||
-        (st = set_default(v, jparams, "density", 30.0 / b)))
-        return jr_fail(r, st, path, "the billow size %g m of this size is outside the cloud's parameter ranges", b);
+        (st = set_default(v, jparams, "frequency", look.frequency)) ||
+        (st = set_default(v, jparams, "displacement", look.displacement)) ||
+        (st = set_default(v, jparams, "density", look.density)))
+        return jr_fail(r, st, path, "the billow size %g m of this size is outside the cloud's parameter ranges", look.billow_size);
     *base_z = center[2];
     return WISP_STATUS_OK;
 }
@@ -104,8 +105,8 @@ wisp_status scene_generate_set_base(const json_reader *r, const char *path, wisp
         return WISP_STATUS_OK;
     double mn[3], mx[3];
     volume_get_bounds(v, mn, mx);
-    double f = (base_z - mn[2]) / (mx[2] - mn[2]);
-    if (f <= 0.0 || f >= 1.0)
+    double f = cloud_type_base(base_z, mn[2], mx[2]);
+    if (f == 0.0)
         return WISP_STATUS_OK; /* the base plane is outside the bounds: no cut to make */
     wisp_status st = volume_set_param(v, "base", f);
     if (st)

@@ -278,3 +278,21 @@ void cloud_type_generate(size_t type, uint32_t seed, const double size[3], const
     }
     *count = g.n > CLOUD_TYPE_PRIMS_MAX ? CLOUD_TYPE_PRIMS_MAX : g.n;
 }
+
+/* The noise scaled to the cloud (docs/models.md): about the default
+ * cloud's billows at the billow size b = billow h, and an optical depth
+ * near 30 per billow whatever the cloud's size. */
+void cloud_type_params(size_t type, const double size[3], cloud_type_look *out)
+{
+    const double b = types[type].billow * size[2];
+    out->billow_size = b;
+    out->frequency = 2.0 / b;
+    out->displacement = 0.3 * b;
+    out->density = 30.0 / b;
+}
+
+double cloud_type_base(double base_z, double min_z, double max_z)
+{
+    double f = (base_z - min_z) / (max_z - min_z);
+    return f > 0.0 && f < 1.0 ? f : 0.0;
+}

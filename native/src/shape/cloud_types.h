@@ -43,4 +43,21 @@ int cloud_type_find(const char *name);
 void cloud_type_generate(size_t type, uint32_t seed, const double size[3], const double center[3],
                          wisp_primitive *out, size_t cap, size_t *count);
 
+/* The cloud model's parameters a generated shape is rendered with, where
+ * the scene does not name them (docs/models.md): from the billow size
+ * b = billow h (h = size[2] > 0, checked by the caller), the noise
+ * frequency 2 / b, the displacement 0.3 b and the density 30 / b. */
+typedef struct cloud_type_look {
+    double billow_size;  /* b, metres */
+    double frequency;    /* 2 / b, 1/m */
+    double displacement; /* 0.3 b, metres */
+    double density;      /* 30 / b, 1/m */
+} cloud_type_look;
+void cloud_type_params(size_t type, const double size[3], cloud_type_look *out);
+
+/* The cloud model's "base" for a base plane at base_z in bounds spanning
+ * [min_z, max_z]: the plane's fraction (base_z - min_z) / (max_z - min_z)
+ * of their height when it lies strictly inside, else 0 (no cut). */
+double cloud_type_base(double base_z, double min_z, double max_z);
+
 #endif
