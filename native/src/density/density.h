@@ -60,6 +60,26 @@ typedef struct density_param_row {
     const char *help; /* one line */
 } density_param_row;
 
+/* The primitives a DENSITY_TAKES_PRIMITIVES model keeps, in its
+ * model_state (density_inputs.c makes, frees and finds one). */
+typedef struct density_prims {
+    shape_prim *items;
+    size_t count, cap;
+} density_prims;
+
+/* The grid data a DENSITY_TAKES_GRID or DENSITY_TAKES_MAP model keeps, in
+ * its model_state (density_inputs.c): x fastest, mapped onto the bounds,
+ * read by the rule of sampling (grid.h). */
+typedef struct density_grid_data {
+    float *values;     /* dims[0] dims[1] dims[2] floats; NULL until given */
+    size_t dims[3];
+    int source;        /* the data's own grid_sampling (grid.h), from where it came */
+    int sampling;      /* the one used: source, or the parameter "sampling"'s
+                          choice, resolved by commit */
+    float background;  /* the value beyond the block (GRID_SAMPLE_VDB_BOX) */
+    grid_sampler_fn sampler; /* GRID_SAMPLE_VDB_BOX: OpenVDB's, handed over with the data */
+} density_grid_data;
+
 typedef struct density_model {
     const char *name;
     const char *help;
@@ -76,6 +96,17 @@ typedef struct density_model {
      * (without the volume's name) into err and returns a status. */
     wisp_status (*commit)(wisp_volume *v, char *err, size_t errlen);
     void (*release)(wisp_volume *v); /* frees v->state (may be NULL) */
+    /* The model's own inputs beyond its parameters and bounds (its
+     * primitives, its grid): create makes v->model_state when the volume
+     * is made (NULL on out of memory), destroy frees it with the volume.
+     * Both NULL: the model keeps none. */
+    void *(*create)(void);
+    void (*destroy)(void *model_state);
+    /* With DENSITY_TAKES_PRIMITIVES: the primitive list in v->model_state. */
+    density_prims *(*prims)(const wisp_volume *v);
+    /* With DENSITY_TAKES_GRID or DENSITY_TAKES_MAP: the grid data in
+     * v->model_state. */
+    density_grid_data *(*grid_data)(const wisp_volume *v);
     /* Density at a world point inside or outside the bounds; >= 0, finite. */
     float (*density)(const wisp_volume *v, vec3 p, float t);
     /* Optional; NULL means loop over density(). */
@@ -105,22 +136,29 @@ struct wisp_volume {
     aabb bounds;   /* in the volume's own frame, as are prims and density() */
     wisp_bounds_shape bounds_shape;
     xform xf;      /* places that frame in the world (xform.h); inactive: identity */
-    shape_prim *prims;
-    size_t prim_count, prim_cap;
-    /* grid model data: x fastest, mapped onto bounds, read by the rule of
-     * grid_sampling (grid.h); grid_background is the value beyond the block
-     * (GRID_SAMPLE_VDB_BOX) */
-    float *grid;
-    size_t grid_dims[3];
-    int grid_source;   /* the data's own grid_sampling (grid.h), from where it came */
-    int grid_sampling; /* the one used: grid_source, or the parameter "sampling"'s
-                          choice, resolved by commit */
-    float grid_background;
-    /* GRID_SAMPLE_VDB_BOX: OpenVDB's sampler, handed over with the data */
-    grid_sampler_fn grid_sampler;
     int committed;
-    void *state; /* model-specific, made by commit */
+    void *model_state; /* the model's inputs, made by its create row (NULL: none) */
+    void *state;       /* model-specific, made by commit */
 };
+
+/* A volume's primitives and grid data: NULL when its model keeps none. */
+static inline density_prims *density_volume_prims(const wisp_volume *v)
+{
+    return v->model->prims ? v->model->prims(v) : NULL;
+}
+static inline density_grid_data *density_volume_grid(const wisp_volume *v)
+{
+    return v->model->grid_data ? v->model->grid_data(v) : NULL;
+}
+
+/* density_inputs.c: the rows of a model whose model_state is a
+ * density_prims, or a density_grid_data, and nothing else. */
+void *density_prims_create(void);
+void density_prims_destroy(void *model_state);
+density_prims *density_prims_of(const wisp_volume *v);
+void *density_grid_data_create(void);
+void density_grid_data_destroy(void *model_state);
+density_grid_data *density_grid_data_of(const wisp_volume *v);
 
 /* Reads parameter `name` of v as float (the model's own code uses indices). */
 static inline float density_param(const wisp_volume *v, int index) { return (float)v->params[index]; }

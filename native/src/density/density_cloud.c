@@ -112,9 +112,10 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
     s->amplitude = density_octave_amplitude(density_param(v, CP_OCTAVES), density_param(v, CP_GAIN));
     aabb b = v->bounds;
     vec3 half = v3_scale(v3_sub(b.max, b.min), 0.5f);
-    if (v->prim_count > 0) {
-        s->prims = v->prims;
-        s->prim_count = v->prim_count;
+    const density_prims *pl = density_prims_of(v);
+    if (pl->count > 0) {
+        s->prims = pl->items;
+        s->prim_count = pl->count;
     } else {
         wisp_primitive e = {0};
         e.type = WISP_PRIM_ELLIPSOID;
@@ -385,6 +386,9 @@ const density_model density_cloud_model = {
     .flags = DENSITY_TAKES_PRIMITIVES | DENSITY_CACHEABLE,
     .commit = cloud_commit,
     .release = cloud_release,
+    .create = density_prims_create,
+    .destroy = density_prims_destroy,
+    .prims = density_prims_of,
     .density = cloud_density,
     .density_batch = cloud_density_batch,
     .max_density = cloud_max,

@@ -196,9 +196,10 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
                  (double)top, (double)base);
         return WISP_STATUS_INVALID_ARGUMENT;
     }
-    if (v->grid && v->grid_dims[2] != 1) {
+    const density_grid_data *map = density_grid_data_of(v);
+    if (map->values && map->dims[2] != 1) {
         snprintf(err, errlen, "the weather map is %zu x %zu x %zu; a weather map is 2D (nz = 1)",
-                 v->grid_dims[0], v->grid_dims[1], v->grid_dims[2]);
+                 map->dims[0], map->dims[1], map->dims[2]);
         return WISP_STATUS_INVALID_ARGUMENT;
     }
     layer_state *s = calloc(1, sizeof *s);
@@ -214,10 +215,10 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
     int res = (int)v->params[LP_MAP_RESOLUTION];
     if (res > LAYER_MAP_CAP)
         res = LAYER_MAP_CAP;
-    const int from_png = v->grid && v->grid_dims[0] > 0 && v->grid_dims[1] > 0;
+    const int from_png = map->values && map->dims[0] > 0 && map->dims[1] > 0;
     if (from_png) {
-        s->nx = (int)v->grid_dims[0];
-        s->ny = (int)v->grid_dims[1];
+        s->nx = (int)map->dims[0];
+        s->ny = (int)map->dims[1];
     } else {
         /* square texels: res across the longer side */
         float longest = fmaxf(size.x, size.y);
@@ -242,7 +243,7 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
     const float ws = density_param(v, LP_WEATHER_SCALE);
     const int threads = wisp_thread_count(v->ctx);
     if (from_png) {
-        s->weather_ro = v->grid;
+        s->weather_ro = map->values;
         s->w0 = 1.0f - cov;
         s->ramp = 0.15f;
     } else {
@@ -399,6 +400,9 @@ const density_model density_cloud_layer_model = {
     .flags = DENSITY_TAKES_MAP | DENSITY_CACHEABLE | DENSITY_CACHE_ON_REQUEST,
     .commit = layer_commit,
     .release = layer_release,
+    .create = density_grid_data_create,
+    .destroy = density_grid_data_destroy,
+    .grid_data = density_grid_data_of,
     .density = layer_density,
     .density_batch = NULL,
     .max_density = layer_max,

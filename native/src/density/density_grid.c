@@ -23,7 +23,8 @@
  *
  * The parameter sampling overrides the data's own rule (1 POV-Ray's, 2
  * OpenVDB's with background 0 for data not from a .vdb); commit resolves it
- * into grid_sampling, which the density cache and the export read too.
+ * into the grid data's sampling (density.h's density_grid_data, the
+ * model's model_state), which the density cache and the export read too.
  * Either way the result is multiplied by the parameter density. */
 #include <math.h>
 #include <stdio.h>
@@ -54,17 +55,18 @@ typedef struct grid_state {
 
 static wisp_status grid_commit(wisp_volume *v, char *err, size_t errlen)
 {
-    if (!v->grid) {
+    density_grid_data *g = density_grid_data_of(v);
+    if (!g->values) {
         snprintf(err, errlen,
                  "model 'grid' has no data: give it a grid (wisp_volume_set_grid) or a df3 "
                  "file (wisp_volume_load_df3, scene key \"file\")");
         return WISP_STATUS_INVALID_ARGUMENT;
     }
     const int choice = (int)v->params[G_SAMPLING];
-    v->grid_sampling = choice == 1   ? GRID_SAMPLE_POV_DF3
-                       : choice == 2 ? GRID_SAMPLE_VDB_BOX
-                                     : v->grid_source;
-    if (v->grid_sampling == GRID_SAMPLE_VDB_BOX && !v->grid_sampler) {
+    g->sampling = choice == 1   ? GRID_SAMPLE_POV_DF3
+                  : choice == 2 ? GRID_SAMPLE_VDB_BOX
+                                : g->source;
+    if (g->sampling == GRID_SAMPLE_VDB_BOX && !g->sampler) {
         snprintf(err, errlen, "a grid read from a .vdb is sampled by OpenVDB, which is not "
                               "available (wisp_has_openvdb)");
         return WISP_STATUS_UNSUPPORTED;
@@ -74,17 +76,17 @@ static wisp_status grid_commit(wisp_volume *v, char *err, size_t errlen)
         snprintf(err, errlen, "out of memory");
         return WISP_STATUS_OUT_OF_MEMORY;
     }
-    size_t n = v->grid_dims[0] * v->grid_dims[1] * v->grid_dims[2];
-    float m = v->grid_sampling == GRID_SAMPLE_VDB_BOX ? v->grid_background : 0.0f;
+    size_t n = g->dims[0] * g->dims[1] * g->dims[2];
+    float m = g->sampling == GRID_SAMPLE_VDB_BOX ? g->background : 0.0f;
     for (size_t i = 0; i < n; i++)
-        if (v->grid[i] > m)
-            m = v->grid[i];
+        if (g->values[i] > m)
+            m = g->values[i];
     s->max_value = m;
-    if (v->grid_sampling == GRID_SAMPLE_VDB_BOX) {
-        s->block.data = v->grid;
+    if (g->sampling == GRID_SAMPLE_VDB_BOX) {
+        s->block.data = g->values;
         for (int a = 0; a < 3; a++)
-            s->block.n[a] = v->grid_dims[a];
-        s->block.background = v->grid_background;
+            s->block.n[a] = g->dims[a];
+        s->block.background = g->background;
     }
     v->state = s;
     return WISP_STATUS_OK;
@@ -114,16 +116,17 @@ static float vdb_density(const wisp_volume *v, vec3 p)
     }
     if (v->bounds_shape == WISP_BOUNDS_SPHERE && !shape_bounds_inside(v->bounds_shape, v->bounds, p))
         return 0.0f;
-    double d = v->grid_sampler(&s->block, v->params[G_INTERPOLATE] < 0.5, ijk);
+    double d = density_grid_data_of(v)->sampler(&s->block, v->params[G_INTERPOLATE] < 0.5, ijk);
     return density_sanitize((float)(d * v->params[G_DENSITY]));
 }
 
 static float grid_density(const wisp_volume *v, vec3 p, float t)
 {
     (void)t;
-    if (v->grid_sampling == GRID_SAMPLE_VDB_BOX)
+    const density_grid_data *g = density_grid_data_of(v);
+    if (g->sampling == GRID_SAMPLE_VDB_BOX)
         return vdb_density(v, p);
-    const size_t nx = v->grid_dims[0], ny = v->grid_dims[1], nz = v->grid_dims[2];
+    const size_t nx = g->dims[0], ny = g->dims[1], nz = g->dims[2];
     if (nx == 0 || ny == 0 || nz == 0) /* POV-Ray: a zero size reads as density 0 */
         return 0.0f;
     const double P[3] = {p.x, p.y, p.z};
@@ -151,7 +154,7 @@ static float grid_density(const wisp_volume *v, vec3 p, float t)
     }
     if (v->bounds_shape == WISP_BOUNDS_SPHERE && !shape_bounds_inside(v->bounds_shape, v->bounds, p))
         return 0.0f;
-    const float *V = v->grid;
+    const float *V = g->values;
 #define AT(i, j, k) ((double)V[(i) + nx * ((j) + ny * (k))])
     double d;
     if (mode == 0) {
@@ -186,9 +189,10 @@ static int grid_cacheable(const wisp_volume *v)
     double mode = v->params[G_INTERPOLATE], mult = v->params[G_DENSITY];
     if (mode < 0.5 || !(mult >= 0.0) || !isfinite(mult))
         return 0;
-    if (v->bounds_shape != WISP_BOUNDS_BOX || !v->grid)
+    const density_grid_data *g = density_grid_data_of(v);
+    if (v->bounds_shape != WISP_BOUNDS_BOX || !g->values)
         return 0;
-    return v->grid_dims[0] > 0 && v->grid_dims[1] > 0 && v->grid_dims[2] > 0;
+    return g->dims[0] > 0 && g->dims[1] > 0 && g->dims[2] > 0;
 }
 
 const density_model density_grid_model = {
@@ -201,6 +205,9 @@ const density_model density_grid_model = {
     .cacheable = grid_cacheable,
     .commit = grid_commit,
     .release = grid_release,
+    .create = density_grid_data_create,
+    .destroy = density_grid_data_destroy,
+    .grid_data = density_grid_data_of,
     .density = grid_density,
     .density_batch = density_batch_by_points,
     .max_density = grid_max,

@@ -62,6 +62,10 @@ wisp_status volume_create(wisp_context *ctx, const char *model, wisp_volume **ou
         return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "volume: out of memory");
     v->ctx = ctx;
     v->model = m;
+    if (m->create && !(v->model_state = m->create())) {
+        free(v);
+        return wisp_fail(ctx, WISP_STATUS_OUT_OF_MEMORY, "volume: out of memory");
+    }
     for (size_t i = 0; i < m->param_count && i < DENSITY_MAX_PARAMS; i++)
         v->params[i] = m->params[i].default_value;
     v->bounds.min = v3(-1.0f, -1.0f, -1.0f);
@@ -77,8 +81,8 @@ void volume_destroy(wisp_volume *v)
         return;
     if (v->committed && v->model->release)
         v->model->release(v);
-    free(v->prims);
-    free(v->grid);
+    if (v->model->destroy)
+        v->model->destroy(v->model_state);
     free(v);
 }
 
@@ -257,7 +261,8 @@ wisp_status volume_add_primitive(wisp_volume *v, const wisp_primitive *prim)
         return s;
     if (!prim)
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "add_primitive: prim is NULL");
-    if (!density_model_has(v->model, DENSITY_TAKES_PRIMITIVES)) {
+    density_prims *pl = density_volume_prims(v);
+    if (!density_model_has(v->model, DENSITY_TAKES_PRIMITIVES) || !pl) {
         char which[128];
         list_models_with(DENSITY_TAKES_PRIMITIVES, which, sizeof which);
         return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT,
@@ -271,43 +276,49 @@ wisp_status volume_add_primitive(wisp_volume *v, const wisp_primitive *prim)
     shape_prim sp;
     char err[256];
     if (!shape_prim_from_public(&in, &sp, err, sizeof err))
-        return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "shape[%zu]: %s", v->prim_count,
-                         err);
-    if (v->prim_count == v->prim_cap) {
-        size_t cap = v->prim_cap ? v->prim_cap * 2 : 8;
+        return wisp_fail(v->ctx, WISP_STATUS_INVALID_ARGUMENT, "shape[%zu]: %s", pl->count, err);
+    if (pl->count == pl->cap) {
+        size_t cap = pl->cap ? pl->cap * 2 : 8;
         size_t bytes;
-        if (cap < v->prim_cap || __builtin_mul_overflow(cap, sizeof *v->prims, &bytes))
+        if (cap < pl->cap || __builtin_mul_overflow(cap, sizeof *pl->items, &bytes))
             return wisp_fail(v->ctx, WISP_STATUS_OUT_OF_MEMORY, "shape: too many primitives");
-        shape_prim *p = realloc(v->prims, bytes);
+        shape_prim *p = realloc(pl->items, bytes);
         if (!p)
             return wisp_fail(v->ctx, WISP_STATUS_OUT_OF_MEMORY, "shape: out of memory");
-        v->prims = p;
-        v->prim_cap = cap;
+        pl->items = p;
+        pl->cap = cap;
     }
-    v->prims[v->prim_count++] = sp;
+    pl->items[pl->count++] = sp;
     return WISP_STATUS_OK;
 }
 
-size_t volume_primitive_count(const wisp_volume *v) { return v ? v->prim_count : 0; }
+size_t volume_primitive_count(const wisp_volume *v)
+{
+    const density_prims *pl = v ? density_volume_prims(v) : NULL;
+    return pl ? pl->count : 0;
+}
 
 /* Takes ownership of data (nx*ny*nz floats, checked by the caller); the
  * grid is read as POV-Ray reads a df3 unless the caller says otherwise. */
 static void adopt_grid(wisp_volume *v, size_t nx, size_t ny, size_t nz, float *data)
 {
-    free(v->grid);
-    v->grid = data;
-    v->grid_dims[0] = nx;
-    v->grid_dims[1] = ny;
-    v->grid_dims[2] = nz;
-    v->grid_source = v->grid_sampling = GRID_SAMPLE_POV_DF3;
-    v->grid_background = 0.0f;
-    v->grid_sampler = NULL;
+    density_grid_data *g = density_volume_grid(v);
+    free(g->values);
+    g->values = data;
+    g->dims[0] = nx;
+    g->dims[1] = ny;
+    g->dims[2] = nz;
+    g->source = g->sampling = GRID_SAMPLE_POV_DF3;
+    g->background = 0.0f;
+    g->sampler = NULL;
 }
 
+/* Whether v's model takes grid data (and so keeps a density_grid_data). */
 static wisp_status check_grid_model(const wisp_volume *v, const char *what)
 {
-    if (!density_model_has(v->model, DENSITY_TAKES_GRID) &&
-        !density_model_has(v->model, DENSITY_TAKES_MAP)) {
+    if ((!density_model_has(v->model, DENSITY_TAKES_GRID) &&
+         !density_model_has(v->model, DENSITY_TAKES_MAP)) ||
+        !density_volume_grid(v)) {
         char grids[128], maps[128];
         list_models_with(DENSITY_TAKES_GRID, grids, sizeof grids);
         list_models_with(DENSITY_TAKES_MAP, maps, sizeof maps);
@@ -370,9 +381,10 @@ wisp_status volume_set_grid_from(wisp_volume *v, const wisp_grid *g)
     wisp_status s = volume_set_grid(v, g->dims[0], g->dims[1], g->dims[2], g->data);
     if (s != WISP_STATUS_OK)
         return s;
-    v->grid_source = v->grid_sampling = g->sampling;
-    v->grid_background = g->sampling == GRID_SAMPLE_VDB_BOX ? g->background : 0.0f;
-    v->grid_sampler = m ? m->sample : NULL;
+    density_grid_data *d = density_volume_grid(v);
+    d->source = d->sampling = g->sampling;
+    d->background = g->sampling == GRID_SAMPLE_VDB_BOX ? g->background : 0.0f;
+    d->sampler = m ? m->sample : NULL;
     return WISP_STATUS_OK;
 }
 
@@ -408,10 +420,11 @@ wisp_status volume_commit(wisp_volume *v)
      * come from a .vdb gets OpenVDB's sampler here, from the io layer;
      * the module is opened only then. */
     double sampling = 0.0;
-    if (density_model_has(v->model, DENSITY_TAKES_GRID) && !v->grid_sampler &&
+    density_grid_data *g = density_volume_grid(v);
+    if (density_model_has(v->model, DENSITY_TAKES_GRID) && g && !g->sampler &&
         volume_get_param(v, "sampling", &sampling) == WISP_STATUS_OK && sampling == 2.0) {
         const vdb_module *m = vdb_module_get();
-        v->grid_sampler = m ? m->sample : NULL;
+        g->sampler = m ? m->sample : NULL;
     }
     char err[512] = "";
     s = v->model->commit(v, err, sizeof err);

@@ -46,7 +46,8 @@ static void set_frame(march_cache *c, vec3 origin, aabb b, const size_t cells[3]
  * (the points are clamped into the bounds, half a voxel beyond). */
 static wisp_status build_vdb_grid(march_cache *c, const wisp_volume *v)
 {
-    const size_t *N = v->grid_dims;
+    const density_grid_data *gd = density_volume_grid(v);
+    const size_t *N = gd->dims;
     size_t total = node_count(N, 2);
     if (!total)
         return WISP_STATUS_OK;
@@ -56,12 +57,12 @@ static wisp_status build_vdb_grid(march_cache *c, const wisp_volume *v)
     if (!node)
         return WISP_STATUS_OK; /* too big for this machine: the model reads the grid itself */
     const size_t nx = N[0] + 2, ny = N[1] + 2, nz = N[2] + 2;
-    const float bg = (float)((double)v->grid_background * mult);
+    const float bg = (float)((double)gd->background * mult);
     for (size_t k = 0; k < nz; k++)
         for (size_t j = 0; j < ny; j++)
             for (size_t i = 0; i < nx; i++) {
                 int inside = i > 0 && j > 0 && k > 0 && i <= N[0] && j <= N[1] && k <= N[2];
-                float g = inside ? v->grid[(i - 1) + N[0] * ((j - 1) + N[1] * (k - 1))] : 0.0f;
+                float g = inside ? gd->values[(i - 1) + N[0] * ((j - 1) + N[1] * (k - 1))] : 0.0f;
                 if (!(g >= 0.0f) || !isfinite(g)) {
                     free(node);
                     return WISP_STATUS_OK;
@@ -81,8 +82,9 @@ static wisp_status build_vdb_grid(march_cache *c, const wisp_volume *v)
 
 static wisp_status build_grid(march_cache *c, const wisp_volume *v)
 {
-    const size_t *N = v->grid_dims;
-    if (v->grid_sampling == GRID_SAMPLE_VDB_BOX)
+    const density_grid_data *gd = density_volume_grid(v);
+    const size_t *N = gd->dims;
+    if (gd->sampling == GRID_SAMPLE_VDB_BOX)
         return build_vdb_grid(c, v);
     size_t total = node_count(N, 1);
     if (!total)
@@ -96,7 +98,7 @@ static wisp_status build_grid(march_cache *c, const wisp_volume *v)
     for (size_t k = 0; k < nz; k++)
         for (size_t j = 0; j < ny; j++)
             for (size_t i = 0; i < nx; i++) {
-                float g = v->grid[i % N[0] + N[0] * (j % N[1] + N[1] * (k % N[2]))];
+                float g = gd->values[i % N[0] + N[0] * (j % N[1] + N[1] * (k % N[2]))];
                 /* a value the model's sanitising would treat specially
                  * after blending: leave this grid to the model */
                 if (!(g >= 0.0f) || !isfinite(g)) {
@@ -186,7 +188,7 @@ wisp_status march_cache_build(march_cache *c, const wisp_volume *v, int res, flo
     memset(c, 0, sizeof *c);
     if (!march_cache_wanted(v))
         return WISP_STATUS_OK;
-    wisp_status s = density_model_has(v->model, DENSITY_TAKES_GRID)
+    wisp_status s = density_model_has(v->model, DENSITY_TAKES_GRID) && density_volume_grid(v)
                         ? build_grid(c, v)
                         : res < 1 ? WISP_STATUS_OK : build_procedural(c, v, res, t, progress, user);
     if (c->node && c->n[0] * c->n[1] * c->n[2] < 0x7fffffff) /* 32-bit gather offsets */

@@ -241,6 +241,7 @@ static wisp_status sample_grid_volume(const wisp_volume *v, vol_out *vo, sub_pro
                                       wisp_grid **out_grid)
 {
     wisp_context *ctx = v->ctx;
+    const density_grid_data *gd = density_volume_grid(v);
     const size_t *n = vo->plan.n;
     wisp_grid *g = NULL;
     wisp_status s = grid_alloc(ctx, n[0], n[1], n[2], "wisp_grid_create", &g);
@@ -259,7 +260,7 @@ static wisp_status sample_grid_volume(const wisp_volume *v, vol_out *vo, sub_pro
         for (size_t j = 0; j < n[1]; j++)
             for (size_t i = 0; i < n[0]; i++) {
                 size_t at = i + n[0] * (j + n[1] * k);
-                float d = (float)(v->grid[at] * mult);
+                float d = (float)(gd->values[at] * mult);
                 if (v->bounds_shape == WISP_BOUNDS_SPHERE) {
                     vec3 p = v3((float)(lo[0] + (hi[0] - lo[0]) * (double)i / (double)n[0]),
                                 (float)(lo[1] + (hi[1] - lo[1]) * (double)j / (double)n[1]),
@@ -293,7 +294,8 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
     double mult = 1.0;
     if (volume_get_param(v, "density", &mult) != WISP_STATUS_OK)
         mult = 1.0;
-    const float bg = (float)(v->grid_background * mult);
+    const density_grid_data *gd = density_volume_grid(v);
+    const float bg = (float)(gd->background * mult);
     const double *lo = vo->plan.bmin, *hi = vo->plan.bmax;
     for (size_t k = 0; k < N[2]; k++) {
         if (!sub_progress_fn(sp, (double)k / (double)N[2])) {
@@ -305,7 +307,7 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
                 float d = bg;
                 if (i >= p && j >= p && k >= p && i < n[0] + p && j < n[1] + p && k < n[2] + p) {
                     size_t at = (i - p) + n[0] * ((j - p) + n[1] * (k - p));
-                    d = (float)(v->grid[at] * mult);
+                    d = (float)(gd->values[at] * mult);
                 }
                 if (v->bounds_shape == WISP_BOUNDS_SPHERE) {
                     /* voxel centres: min + (index + 1/2) h, index = i - p */
@@ -325,9 +327,11 @@ static wisp_status sample_vdb_grid(const wisp_volume *v, vol_out *vo, sub_progre
     return WISP_STATUS_OK;
 }
 
-static int is_grid_model(const wisp_volume *v)
+/* The grid data of a volume whose density is its grid, NULL for any other
+ * (a cloud layer's weather map is not its density). */
+static const density_grid_data *grid_model_data(const wisp_volume *v)
 {
-    return density_model_has(v->model, DENSITY_TAKES_GRID);
+    return density_model_has(v->model, DENSITY_TAKES_GRID) ? density_volume_grid(v) : NULL;
 }
 
 /* Bakes (or samples) one volume, finds its scale and writes the staging df3. */
@@ -1069,12 +1073,13 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
         }
         pov_volume_plan *pl = &vo->plan;
         volume_get_bounds(sv->volume, pl->bmin, pl->bmax);
-        int grid_data = is_grid_model(sv->volume) && sv->volume->grid_dims[0] > 0;
-        pl->vdb_grid = grid_data && sv->volume->grid_sampling == GRID_SAMPLE_VDB_BOX;
+        const density_grid_data *gd = grid_model_data(sv->volume);
+        int grid_data = gd && gd->dims[0] > 0;
+        pl->vdb_grid = grid_data && gd->sampling == GRID_SAMPLE_VDB_BOX;
         pl->resample_grid = grid_data && !pl->vdb_grid;
         if (pl->vdb_grid) {
             for (int a = 0; a < 3; a++)
-                pl->n[a] = sv->volume->grid_dims[a];
+                pl->n[a] = gd->dims[a];
             pl->pad = 1;
             double mode = 1.0;
             if (volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
@@ -1083,7 +1088,7 @@ wisp_status pov_export_write(const wisp_scene *scene, const char *path,
                 vo->interpolate = 1;
         } else if (pl->resample_grid) {
             for (int a = 0; a < 3; a++)
-                pl->n[a] = sv->volume->grid_dims[a];
+                pl->n[a] = gd->dims[a];
             pl->pad = 0;
             double mode = 1.0;
             if (volume_get_param(sv->volume, "interpolate", &mode) == WISP_STATUS_OK)
