@@ -103,11 +103,11 @@ int cmd_shapes(int argc, char **argv)
     }
     const size_t n = wisp_cloud_type_count();
     if (only) {
-        wisp_cloud_type_info t;
+        wisp_cloud_type_info t = {.size = sizeof t};
         if (!find_type(only, &t)) {
             char list[256] = "";
             for (size_t i = 0; i < n; i++) {
-                wisp_cloud_type_info u;
+                wisp_cloud_type_info u = {.size = sizeof u};
                 wisp_cloud_type_get_info(i, &u);
                 strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
                 strncat(list, u.name, sizeof list - strlen(list) - 1);
@@ -122,7 +122,7 @@ int cmd_shapes(int argc, char **argv)
     else
         printf("%-18s  %-22s  %-6s  %s\n", "type", "default size (m)", "billow", "help");
     for (size_t i = 0; i < n; i++) {
-        wisp_cloud_type_info t;
+        wisp_cloud_type_info t = {.size = sizeof t};
         wisp_cloud_type_get_info(i, &t);
         if (json) {
             printf("  {\"name\": ");

@@ -54,7 +54,7 @@ int main(void)
         }
     }
     for (size_t k = 0; k < wisp_cloud_type_count(); k++) {
-        wisp_cloud_type_info t;
+        wisp_cloud_type_info t = {.size = sizeof t};
         if (wisp_cloud_type_get_info(k, &t) != WISP_STATUS_OK)
             return 1;
         printf("%s\n", t.name);

@@ -167,7 +167,7 @@ static void test_type(const want *wt)
     for (int s = 0; s < 3; s++) {
         /* the primitives: twice the same */
         size_t n1 = 0, n2 = 0;
-        wisp_cloud_type_info info;
+        wisp_cloud_type_info info = {.size = sizeof info};
         size_t ti = 0;
         while (ti < wisp_cloud_type_count() && wisp_cloud_type_get_info(ti, &info) == WISP_STATUS_OK &&
                strcmp(info.name, wt->type))

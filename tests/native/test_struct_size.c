@@ -162,6 +162,14 @@ int main(void)
         break;
     }
 
+    /* cloud type records */
+    wisp_cloud_type_info ct;
+    memset(&ct, 0, sizeof ct);
+    CHECK(wisp_cloud_type_get_info(0, &ct) == WISP_STATUS_INVALID_ARGUMENT && ct.name == NULL);
+    ct.size = sizeof ct;
+    CHECK(wisp_cloud_type_get_info(0, &ct) == WISP_STATUS_OK && ct.size == sizeof ct);
+    CHECK(ct.name && !strcmp(ct.name, "cumulus_humilis") && ct.billow == 0.6);
+
     /* .vdb grid records: out[0].size is the records' size */
     if (wisp_has_openvdb()) {
         char vdb[256];

@@ -451,12 +451,15 @@ WISP_API size_t wisp_volume_primitive_count(const wisp_volume *volume);
  * count into *count; INVALID_ARGUMENT for an unknown type or a size that
  * is not finite and > 0.  No context: the table is static. */
 typedef struct wisp_cloud_type_info {
+    size_t size; /* the caller sets sizeof(wisp_cloud_type_info) */
     const char *name;
     const char *help;
     double default_size[3];
     double billow;
 } wisp_cloud_type_info;
 WISP_API size_t wisp_cloud_type_count(void);
+/* INVALID_ARGUMENT for an index out of range, NULL out or an out->size
+ * this library does not know (nothing written). */
 WISP_API wisp_status wisp_cloud_type_get_info(size_t index, wisp_cloud_type_info *out);
 WISP_API wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double size[3],
                                          const double center[3], wisp_primitive *out, size_t cap,

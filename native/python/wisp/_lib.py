@@ -128,7 +128,7 @@ class Primitive_t(Structure):
 
 
 class CloudTypeInfo_t(Structure):
-    _fields_ = [("name", c_char_p), ("help", c_char_p), ("default_size", c_double * 3),
+    _fields_ = [("size", c_size_t), ("name", c_char_p), ("help", c_char_p), ("default_size", c_double * 3),
                 ("billow", c_double)]
 
 

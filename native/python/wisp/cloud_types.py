@@ -12,6 +12,7 @@ parameters a scene file sets for a generated shape (its noise seed and
 scale); the "base" cut depends on the bounds, see cloud_type_base."""
 
 from collections import namedtuple
+import ctypes
 from ctypes import byref, c_double, c_size_t
 
 from . import _lib
@@ -25,6 +26,7 @@ def cloud_types():
     out = []
     for i in range(lib.wisp_cloud_type_count()):
         info = _lib.CloudTypeInfo_t()
+        info.size = ctypes.sizeof(info)
         lib.wisp_cloud_type_get_info(i, byref(info))
         out.append(CloudType(_lib.pystr(info.name), _lib.pystr(info.help),
                              tuple(info.default_size), info.billow))

@@ -5,6 +5,7 @@
 #include <stddef.h>
 
 #include "cloud_types.h"
+#include "struct_size.h"
 #include "wisp/wisp.h"
 
 size_t wisp_cloud_type_count(void) { return cloud_type_count(); }
@@ -14,12 +15,12 @@ wisp_status wisp_cloud_type_get_info(size_t index, wisp_cloud_type_info *out)
     const cloud_type_desc *d = cloud_type_at(index);
     if (!d || !out)
         return WISP_STATUS_INVALID_ARGUMENT;
-    out->name = d->name;
-    out->help = d->help;
-    for (int a = 0; a < 3; a++)
-        out->default_size[a] = d->default_size[a];
-    out->billow = d->billow;
-    return WISP_STATUS_OK;
+    const wisp_cloud_type_info row = {sizeof row,
+                                      d->name,
+                                      d->help,
+                                      {d->default_size[0], d->default_size[1], d->default_size[2]},
+                                      d->billow};
+    return struct_size_write(NULL, "wisp_cloud_type_info", out, &row, sizeof row, sizeof row);
 }
 
 wisp_status wisp_cloud_generate(const char *type, uint32_t seed, const double size[3],
