@@ -27,8 +27,7 @@ int cli_tile_source(const char *verb, const char *scene_path, const wisp_render_
 int cli_write_tile(const char *verb, wisp_context *ctx, const wisp_image *img, const char *path, int k, int n,
                    uint64_t source, double t)
 {
-    wisp_brick_info b;
-    memset(&b, 0, sizeof b);
+    wisp_brick_info b = {.size = sizeof b};
     int w = wisp_image_width(img), h = wisp_image_height(img);
     b.source = source;
     b.index = k;
@@ -55,7 +54,7 @@ int cli_merge_tiles(const char *verb, wisp_context *ctx, const char *const *tile
                     wisp_image **out)
 {
     *out = NULL;
-    wisp_brick_info b;
+    wisp_brick_info b = {.size = sizeof b};
     wisp_grid *g = NULL;
     if (wisp_brick_merge(ctx, tiles, n, &b, &g)) {
         cli_error(verb, "%s", wisp_context_last_error(ctx));

@@ -121,7 +121,7 @@ static int already_done(wisp_context *ctx, const char *out, int brick, const wis
         return 0;
     int ok = 0;
     if (brick) {
-        wisp_brick_info have;
+        wisp_brick_info have = {.size = sizeof have};
         ok = wisp_brick_read(ctx, out, &have, NULL) == WISP_STATUS_OK && have.source == want->source &&
              have.index == want->index && have.count == want->count &&
              !memcmp(have.dims, want->dims, sizeof have.dims) && have.time == want->time;
@@ -355,8 +355,7 @@ int cmd_bake(int argc, char **argv)
         rc = CLI_USAGE;
         goto done;
     }
-    wisp_brick_info binfo;
-    memset(&binfo, 0, sizeof binfo);
+    wisp_brick_info binfo = {.size = sizeof binfo};
     if (brick) {
         /* A brick file holds no placement, so the merge of a transformed
          * volume's bricks would lose its transform: refused, not wrong. */

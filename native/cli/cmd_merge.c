@@ -130,7 +130,7 @@ int cmd_merge(int argc, char **argv)
         }
     }
     cli_install_interrupt();
-    wisp_brick_info info;
+    wisp_brick_info info = {.size = sizeof info};
     wisp_grid *grid = NULL;
     wisp_status s = wisp_brick_merge(ctx, bricks, n, &info, &grid);
     if (s) {

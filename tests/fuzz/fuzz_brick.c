@@ -46,7 +46,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     wisp_context *ctx = NULL;
     if (wisp_context_create(&ctx) != WISP_STATUS_OK)
         return 0;
-    wisp_brick_info b;
+    wisp_brick_info b = {.size = sizeof b};
     wisp_grid *slab = NULL;
     wisp_status s = wisp_brick_read(ctx, in_path, &b, &slab);
     FUZZ_ASSERT_MESSAGE(ctx, s);

@@ -162,6 +162,46 @@ int main(void)
         break;
     }
 
+    /* brick records, written and read back: a bad size touches no file */
+    {
+        char brick[256];
+        snprintf(brick, sizeof brick, "%s/b.brick", dir);
+        float slab[4] = {1, 2, 3, 4};
+        wisp_brick_info b;
+        memset(&b, 0, sizeof b);
+        b.source = 42, b.index = 1, b.count = 1;
+        b.dims[0] = 2, b.dims[1] = 2, b.dims[2] = 1;
+        b.z0 = 0, b.z1 = 1;
+        b.max[0] = b.max[1] = b.max[2] = 1.0;
+        snprintf(b.volume, sizeof b.volume, "v");
+        snprintf(b.model, sizeof b.model, "uniform");
+        CHECK(wisp_brick_write(ctx, brick, &b, slab) == WISP_STATUS_INVALID_ARGUMENT);
+        CHECK(mentions(ctx, "wisp_brick_info: size 0") && access(brick, F_OK) != 0);
+        b.size = sizeof b;
+        CHECK_OK(ctx, wisp_brick_write(ctx, brick, &b, slab));
+        wisp_brick_info r;
+        memset(&r, 0, sizeof r);
+        wisp_grid *rs = NULL;
+        CHECK(wisp_brick_read(ctx, brick, &r, &rs) == WISP_STATUS_INVALID_ARGUMENT && rs == NULL);
+        CHECK(mentions(ctx, "wisp_brick_info: size 0") && r.source == 0);
+        r.size = sizeof r;
+        CHECK_OK(ctx, wisp_brick_read(ctx, brick, &r, &rs));
+        CHECK(r.size == sizeof r && r.source == 42 && r.dims[0] == 2 && !strcmp(r.model, "uniform"));
+        CHECK(rs && wisp_grid_data(rs)[3] == 4.0f);
+        wisp_grid_destroy(rs);
+        const char *paths[1] = {brick};
+        wisp_brick_info m;
+        memset(&m, 0, sizeof m);
+        m.size = sizeof m + 8;
+        rs = NULL;
+        CHECK(wisp_brick_merge(ctx, paths, 1, &m, &rs) == WISP_STATUS_INVALID_ARGUMENT && !rs);
+        m.size = sizeof m;
+        CHECK_OK(ctx, wisp_brick_merge(ctx, paths, 1, &m, &rs));
+        CHECK(m.source == 42 && m.size == sizeof m);
+        wisp_grid_destroy(rs);
+        unlink(brick);
+    }
+
     /* cloud type records */
     wisp_cloud_type_info ct;
     memset(&ct, 0, sizeof ct);

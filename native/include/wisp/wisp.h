@@ -584,6 +584,7 @@ WISP_API wisp_status wisp_bake_slab(const wisp_volume *volume, size_t nx, size_t
 /* A brick: one slab of z layers of a split bake (docs/scale-out.md), as a
  * wisp brick file holds it. */
 typedef struct wisp_brick_info {
+    size_t size;            /* the caller sets sizeof(wisp_brick_info), to write or to read */
     uint64_t source;        /* the caller's fingerprint of what was baked (scene and
                                volume); a merge takes only bricks of one source */
     int index, count;       /* brick index of count, 1 <= index <= count <= dims[2] */

@@ -244,6 +244,7 @@ wisp_status brick_read(wisp_context *ctx, const char *path, wisp_brick_info *inf
     }
     wisp_brick_info b;
     memset(&b, 0, sizeof b);
+    b.size = sizeof b;
     b.source = get_u64(h + 8);
     uint32_t idx = get_u32(h + 16), cnt = get_u32(h + 20);
     b.index = idx > 0x7fffffffu ? -1 : (int)idx;
