@@ -326,7 +326,7 @@ static int render_verb(int argc, char **argv, const char **tiles)
             rc = CLI_USAGE;
             break;
         }
-        s = wisp_render_rows(scene, &opt, (int)r0, (int)r1, cli_progress, quiet ? NULL : (void *)"render", &img,
+        s = wisp_render_rows(scene, &opt, r0, r1, cli_progress, quiet ? NULL : (void *)"render", &img,
                              &stats);
     } else {
         s = wisp_render_with_stats(scene, &opt, cli_progress, quiet ? NULL : (void *)"render", &img,

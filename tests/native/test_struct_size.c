@@ -133,6 +133,33 @@ int main(void)
     CHECK(mentions(ctx, "image size 0x65537 is outside 0..65536"));
     CHECK(access(pov, F_OK) != 0);
 
+    /* a band of rows (size_t indices): those rows are the whole render's,
+     * the others black; an empty band is refused */
+    {
+        wisp_image *whole = NULL, *band = NULL;
+        CHECK_OK(ctx, wisp_render(scene, NULL, NULL, NULL, &whole));
+        CHECK_OK(ctx, wisp_render_rows(scene, NULL, 2, 99, NULL, NULL, &band, NULL));
+        if (whole && band) {
+            const float *a = wisp_image_pixels_const(whole), *b = wisp_image_pixels_const(band);
+            CHECK(memcmp(a + 2 * 4 * 3, b + 2 * 4 * 3, 2 * 4 * 3 * sizeof(float)) == 0);
+            int black = 1;
+            for (size_t i = 0; i < 2 * 4 * 3; i++)
+                black &= b[i] == 0.0f;
+            CHECK(black);
+            float lit = 0.0f; /* the whole render's first rows are not black */
+            for (size_t i = 0; i < 2 * 4 * 3; i++)
+                lit = a[i] > lit ? a[i] : lit;
+            CHECK(lit > 0.0f);
+        }
+        wisp_image_destroy(whole);
+        wisp_image_destroy(band);
+        band = NULL;
+        CHECK(wisp_render_rows(scene, NULL, 4, 9, NULL, NULL, &band, NULL) ==
+                  WISP_STATUS_INVALID_ARGUMENT &&
+              band == NULL);
+        CHECK(mentions(ctx, "rows 4..4 are not a band of a 4-row image"));
+    }
+
     /* parameter rows: a bad size writes nothing; a good one gets the row
      * (the uniform model's first row is its density, default 1) and keeps
      * the caller's size */

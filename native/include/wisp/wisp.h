@@ -982,10 +982,10 @@ WISP_API wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_
  * above the height means the height): those rows are bit for bit the
  * whole render's (a pixel depends on its indices alone), the others black.
  * A tile of a split render (docs/scale-out.md) is such a band.
- * INVALID_ARGUMENT unless 0 <= row0 < min(row1, height). */
+ * INVALID_ARGUMENT unless row0 < min(row1, height). */
 WISP_API wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options *opt,
-                                      int row0, int row1, wisp_progress_fn progress, void *user,
-                                      wisp_image **out, wisp_render_stats *stats);
+                                      size_t row0, size_t row1, wisp_progress_fn progress,
+                                      void *user, wisp_image **out, wisp_render_stats *stats);
 
 /* ------------------------------------------------------------------------ */
 /* POV-Ray export (layer 7)                                                  */

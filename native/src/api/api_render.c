@@ -24,8 +24,8 @@ void wisp_render_options_default(wisp_render_options *opt)
     opt->integrator = WISP_INTEGRATOR_SCENE;
 }
 
-wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options *opt, int row0,
-                             int row1, wisp_progress_fn progress, void *user, wisp_image **out,
+wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options *opt, size_t row0,
+                             size_t row1, wisp_progress_fn progress, void *user, wisp_image **out,
                              wisp_render_stats *stats)
 {
     if (!scene || !out)
@@ -74,12 +74,13 @@ wisp_status wisp_render_rows(const wisp_scene *scene, const wisp_render_options 
                                                                      : scene->march.integrator;
     if (integ != WISP_INTEGRATOR_POV37 && integ != WISP_INTEGRATOR_PATH)
         integ = WISP_INTEGRATOR_EXACT;
-    if (row1 > h)
-        row1 = h;
-    if (row0 < 0 || row0 >= row1)
+    if (row1 > (size_t)h)
+        row1 = (size_t)h;
+    if (row0 >= row1)
         return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "render: rows %d..%d are not a band of a %d-row image", row0, row1, h);
-    s = render_run(scene, w, h, spp, integ, opt->time, row0, row1, progress, user, out,
+                         "render: rows %zu..%zu are not a band of a %d-row image", row0, row1, h);
+    /* both now within the image's height, at most 65536 */
+    s = render_run(scene, w, h, spp, integ, opt->time, (int)row0, (int)row1, progress, user, out,
                    stats ? &st : NULL);
     if (stats)
         struct_size_write(ctx, "wisp_render_stats", stats, &st, sizeof st, sizeof st);
@@ -90,7 +91,7 @@ wisp_status wisp_render_with_stats(const wisp_scene *scene, const wisp_render_op
                                    wisp_progress_fn progress, void *user, wisp_image **out,
                                    wisp_render_stats *stats)
 {
-    return wisp_render_rows(scene, opt, 0, INT_MAX, progress, user, out, stats);
+    return wisp_render_rows(scene, opt, 0, SIZE_MAX, progress, user, out, stats);
 }
 
 wisp_status wisp_render(const wisp_scene *scene, const wisp_render_options *opt,
