@@ -191,6 +191,7 @@ typedef enum wisp_gardner_form {
 } wisp_gardner_form;
 
 typedef struct wisp_gardner_desc {
+    size_t size;        /* sizeof(wisp_gardner_desc), set by wisp_gardner_desc_default */
     uint32_t seed;
     int terms;          /* sine terms per axis, 1..16 (default 7) */
     float frequency;    /* base frequency in cycles per unit (s, t) (default 2) */
@@ -201,13 +202,16 @@ typedef struct wisp_gardner_desc {
     int form;           /* wisp_gardner_form (default WISP_GARDNER_PERIODIC) */
 } wisp_gardner_desc;
 
+/* Fills desc with the defaults above, size included. */
 WISP_API void wisp_gardner_desc_default(wisp_gardner_desc *desc);
 /* The colour at (s, t) (any real values; the periodic form has period
  * 2 / frequency in s and t, so the default tiles the unit square seamlessly;
  * the Peachey form has no period) into
  * rgb_out[3]: sky + c (cloud - sky) with cloud fraction c in [0, 1].  The
  * mean of c over the sky is close to coverage (within about 0.05).  Fields
- * out of range are clamped; desc NULL means the defaults.  Thread-safe. */
+ * out of range are clamped; desc NULL means the defaults, and so does a desc
+ * whose size is not a known size of the struct (this call cannot fail; the
+ * scene's wisp_scene_set_sky refuses it).  Thread-safe. */
 WISP_API void wisp_texture_gardner(const wisp_gardner_desc *desc, float s, float t,
                                    float rgb_out[3]);
 
@@ -814,8 +818,98 @@ WISP_API wisp_status wisp_scene_set_background(wisp_scene *scene, const double c
                                                const double ambient[3]);
 /* Image size (1..65536 each) and samples per pixel (1..65536). */
 WISP_API wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp);
-/* The integrator (EXACT, POV37 or PATH). */
+/* The integrator (EXACT, POV37 or PATH); the same field as
+ * wisp_march_desc.integrator, the last call wins. */
 WISP_API wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integrator);
+
+/* The PNG output's exposure (EV, finite, in [-32, 32]) and view (0
+ * standard, 1 filmic): a scene file's image.exposure and image.view, what
+ * wisp_scene_image_view answers (wisp.h, "View transforms"). */
+WISP_API wisp_status wisp_scene_set_view(wisp_scene *scene, double exposure, int view);
+
+/* A scene file's "march" section, every key (docs/scene-format.md gives
+ * what each does); the fields are named as the keys. */
+typedef struct wisp_march_desc {
+    size_t size;                /* sizeof(wisp_march_desc), set by wisp_march_desc_default */
+    wisp_integrator integrator; /* EXACT (default), POV37 or PATH */
+    int max_bounces;            /* path: scattering events per path, 1..100000 (default 64) */
+    uint32_t seed;              /* path: the random streams (default 0) */
+    int multiple_scattering_res; /* exact: the multiple-scattering grid's nodes along the
+                                  * longest side, 2..128; 0 off (default); -1 on at the
+                                  * default resolution (the key's `true`, 40) */
+    int multiple_scattering_paths; /* paths per node, 1..65536 (default 20) */
+    double noise_target;        /* relative standard error a pixel stops at, [0, 1); 0
+                                 * takes every sample (default) */
+    double step;                /* view step, metres, > 0; 0 is "auto" (default) */
+    double shadow_step;         /* shadow-ray step, metres, > 0; 0 is "auto" (default) */
+    int shadows;                /* 0 "rays", 1 "none", 2 "table" (default) */
+    int table_res;              /* shadow-table voxels along the longest side, 2..1024 (64) */
+    double termination;         /* stop below this transmittance, [0, 1) (default 0.005) */
+    int jitter;                 /* 0 or 1: jittered first step (default 1) */
+    int skip;                   /* 0 or 1: empty-space skipping (default 1) */
+    int cache;                  /* density cache: voxels along the longest side, 1..4096;
+                                 * 0 "auto" (default), -1 "off" */
+    struct {
+        int intervals;          /* 1..1000 (default 1) */
+        int samples;            /* 1..10000 (default 10) */
+        int aa_level;           /* 0..16 (default 3) */
+        double aa_threshold;    /* >= 0 (default 0.1) */
+        int multiple_scattering; /* 0 or 1 (default 0) */
+    } pov37;                    /* march.pov37: POV-Ray 3.7's media sampling */
+} wisp_march_desc;
+
+/* Fills march with the defaults above. */
+WISP_API void wisp_march_desc_default(wisp_march_desc *march);
+/* Replaces every march setting with march's (NULL: the defaults). */
+WISP_API wisp_status wisp_scene_set_march(wisp_scene *scene, const wisp_march_desc *march);
+
+/* A solid of a scene file's "solids" (docs/scene-format.md): its shape and
+ * its POV-Ray finish.  Only the fields of its type are read. */
+typedef enum wisp_solid_type {
+    WISP_SOLID_PLANE = 0,    /* the points p with normal . p = offset */
+    WISP_SOLID_SPHERE = 1,   /* center, radius */
+    WISP_SOLID_BOX = 2,      /* min, max */
+    WISP_SOLID_CYLINDER = 3, /* capped, from base to cap, radius */
+    WISP_SOLID_DISC = 4      /* center, normal, radius */
+} wisp_solid_type;
+
+typedef struct wisp_solid_desc {
+    size_t size;          /* sizeof(wisp_solid_desc), set by wisp_solid_desc_default */
+    int type;             /* wisp_solid_type (default plane) */
+    double normal[3];     /* plane, disc: not zero, normalised here (default +Z) */
+    double offset;        /* plane: metres (default 0) */
+    double center[3];     /* sphere, disc (default the origin) */
+    double radius;        /* sphere, cylinder, disc: metres, > 0 (default 1) */
+    double min[3], max[3]; /* box: min < max on every axis (default -1 and 1) */
+    double base[3], cap[3]; /* cylinder: distinct points (default the origin and +Z) */
+    /* material */
+    int checker;          /* 0: color; 1: a checker of color1 and color2 (figure 2.1) */
+    double color[3];      /* >= 0 (default 0.8 grey) */
+    double color1[3], color2[3]; /* >= 0 (default 1 and 0.1 grey) */
+    double checker_size;  /* metres per square, > 0 (default 1) */
+    double ambient, diffuse, phong; /* >= 0 (defaults 0.1, 0.9, 0: POV-Ray's finish) */
+    double phong_size;    /* > 0 (default 40) */
+} wisp_solid_desc;
+
+/* Fills solid with the defaults above. */
+WISP_API void wisp_solid_desc_default(wisp_solid_desc *solid);
+/* Appends a solid (a scene has none at first). */
+WISP_API wisp_status wisp_scene_add_solid(wisp_scene *scene, const wisp_solid_desc *solid);
+
+/* The background's sky dome (background.sky): Gardner's texture on it
+ * (wisp_gardner_desc: seed, terms 1..16, frequency > 0 up to 1e6, coverage
+ * and sharpness in [0, 1], sky and cloud colours >= 0, form 0 periodic or 1
+ * peachey), with wisp_scene_set_background's colour below the horizon.
+ * NULL: no sky, the plain colour again. */
+WISP_API wisp_status wisp_scene_set_sky(wisp_scene *scene, const wisp_gardner_desc *sky);
+/* The dome texture's scale (background.sky.scale, > 0, default 1). */
+WISP_API wisp_status wisp_scene_set_sky_scale(wisp_scene *scene, double scale);
+/* Whether the background lights the volumes as Blender's world does (a
+ * scene file's sky_light, default 0: the path integrator meets it exactly,
+ * exact takes it as 16 shadowed directional lights over the sphere, pov37
+ * and the POV-Ray export ignore it).  on is 0 or 1. */
+WISP_API wisp_status wisp_scene_set_sky_light(wisp_scene *scene, int on);
+
 WISP_API wisp_status wisp_scene_commit(wisp_scene *scene);
 
 /* ------------------------------------------------------------------------ */

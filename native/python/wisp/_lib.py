@@ -88,7 +88,7 @@ class NoiseDesc_t(Structure):
 
 
 class GardnerDesc_t(Structure):
-    _fields_ = [("seed", c_uint32), ("terms", c_int), ("frequency", c_float),
+    _fields_ = [("size", c_size_t), ("seed", c_uint32), ("terms", c_int), ("frequency", c_float),
                 ("coverage", c_float), ("sharpness", c_float), ("sky", c_float * 3),
                 ("cloud", c_float * 3), ("form", c_int)]
 
@@ -175,6 +175,30 @@ class OpticsDesc_t(Structure):
     _fields_ = [("size", c_size_t), ("absorption", c_double * 3), ("scattering", c_double * 3),
                 ("emission", c_double * 3), ("extinction", c_double), ("phase", c_size_t),
                 ("phase_params", c_double * 4), ("self_shadow", c_int), ("shadow", c_int)]
+
+
+class MarchPov37_t(Structure):
+    _fields_ = [("intervals", c_int), ("samples", c_int), ("aa_level", c_int),
+                ("aa_threshold", c_double), ("multiple_scattering", c_int)]
+
+
+class MarchDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("integrator", c_int), ("max_bounces", c_int),
+                ("seed", c_uint32), ("multiple_scattering_res", c_int),
+                ("multiple_scattering_paths", c_int), ("noise_target", c_double),
+                ("step", c_double), ("shadow_step", c_double), ("shadows", c_int),
+                ("table_res", c_int), ("termination", c_double), ("jitter", c_int),
+                ("skip", c_int), ("cache", c_int), ("pov37", MarchPov37_t)]
+
+
+class SolidDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("type", c_int), ("normal", c_double * 3),
+                ("offset", c_double), ("center", c_double * 3), ("radius", c_double),
+                ("min", c_double * 3), ("max", c_double * 3), ("base", c_double * 3),
+                ("cap", c_double * 3), ("checker", c_int), ("color", c_double * 3),
+                ("color1", c_double * 3), ("color2", c_double * 3), ("checker_size", c_double),
+                ("ambient", c_double), ("diffuse", c_double), ("phong", c_double),
+                ("phong_size", c_double)]
 
 
 class PovOptions_t(Structure):
@@ -284,6 +308,14 @@ _SIGNATURES = {
     "wisp_scene_set_background": (ST, [SCENE_P, D3, D3]),
     "wisp_scene_set_image": (ST, [SCENE_P, c_int, c_int, c_int]),
     "wisp_scene_set_integrator": (ST, [SCENE_P, c_int]),
+    "wisp_scene_set_view": (ST, [SCENE_P, c_double, c_int]),
+    "wisp_march_desc_default": (None, [POINTER(MarchDesc_t)]),
+    "wisp_scene_set_march": (ST, [SCENE_P, POINTER(MarchDesc_t)]),
+    "wisp_solid_desc_default": (None, [POINTER(SolidDesc_t)]),
+    "wisp_scene_add_solid": (ST, [SCENE_P, POINTER(SolidDesc_t)]),
+    "wisp_scene_set_sky": (ST, [SCENE_P, POINTER(GardnerDesc_t)]),
+    "wisp_scene_set_sky_scale": (ST, [SCENE_P, c_double]),
+    "wisp_scene_set_sky_light": (ST, [SCENE_P, c_int]),
     "wisp_scene_commit": (ST, [SCENE_P]),
     "wisp_grid_dims_for_res": (c_int, [D3, D3, c_int, c_size_t * 3]),
     "wisp_safe_name": (c_size_t, [c_char_p, c_char_p, c_size_t]),

@@ -17,6 +17,35 @@ from .context import default_context
 from .volume import Volume
 
 
+# The names of a scene file's choices, in the order of their C values.
+_INTEGRATORS = ("exact", "pov37", "path")
+_SHADOWS = ("rays", "none", "table")
+_VIEWS = ("standard", "filmic")
+_FORMS = ("periodic", "peachey")
+_SOLIDS = ("plane", "sphere", "box", "cylinder", "disc")
+_SOLID_KEYS = {"plane": ("normal", "offset"), "sphere": ("center", "radius"),
+               "box": ("min", "max"), "cylinder": ("base", "cap", "radius"),
+               "disc": ("center", "normal", "radius")}
+_VECTORS = ("normal", "center", "min", "max", "base", "cap")
+
+
+def _choice(what, value, names):
+    """A choice's C value from its name (or the value itself, an int)."""
+    if isinstance(value, str):
+        if value not in names:
+            raise ValueError("%s %r is not one of %s" % (what, value, ", ".join(names)))
+        return names.index(value)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError("%s %r is not one of %s" % (what, value, ", ".join(names)))
+    return value
+
+
+def _color(c):
+    """A colour as the scene file writes it: one number (grey) or [r, g, b]."""
+    c = [c, c, c] if isinstance(c, (int, float)) else c
+    return _lib.D3(*[float(x) for x in c])
+
+
 class Scene(Handle):
     """Scene(dict_or_json_text, base_dir=None, name=None) or Scene.load(path)."""
 
@@ -123,9 +152,143 @@ class Scene(Handle):
         _lib.lib().wisp_scene_set_image(self, int(width), int(height), int(spp))
 
     def set_integrator(self, integrator):
-        names = {"exact": 0, "pov37": 1, "path": 2}
-        i = names[integrator] if isinstance(integrator, str) else int(integrator)
-        _lib.lib().wisp_scene_set_integrator(self, i)
+        _lib.lib().wisp_scene_set_integrator(self, _choice("integrator", integrator, _INTEGRATORS))
+
+    def set_view(self, exposure=0.0, view="standard"):
+        """The PNG output's exposure (EV) and view ("standard" or
+        "filmic"): a scene file's image.exposure and image.view."""
+        v = _choice("view", view, _VIEWS)
+        _lib.lib().wisp_scene_set_view(self, float(exposure), v)
+
+    def set_march(self, **keys):
+        """Replaces every march setting: the keys of a scene file's "march"
+        (docs/scene-format.md), with its values ("auto" steps, "auto" or
+        "off" cache, multiple_scattering true, false or {"res", "paths"},
+        pov37 a dict); keys not given take their defaults."""
+        d = _lib.MarchDesc_t()
+        _lib.lib().wisp_march_desc_default(ctypes.byref(d))
+        keys = dict(keys)
+        if "integrator" in keys:
+            d.integrator = _choice("integrator", keys.pop("integrator"), _INTEGRATORS)
+        if "shadows" in keys:
+            d.shadows = _choice("shadows", keys.pop("shadows"), _SHADOWS)
+        for k in ("step", "shadow_step"):
+            if k in keys:
+                v = keys.pop(k)
+                setattr(d, k, 0.0 if v == "auto" else float(v))
+        if "cache" in keys:
+            v = keys.pop("cache")
+            d.cache = {"auto": 0, "off": -1}[v] if isinstance(v, str) else int(v)
+        for k in ("jitter", "skip"):
+            if k in keys:
+                setattr(d, k, 1 if keys.pop(k) else 0)
+        for k in ("table_res", "max_bounces", "seed"):
+            if k in keys:
+                setattr(d, k, int(keys.pop(k)))
+        for k in ("termination", "noise_target"):
+            if k in keys:
+                setattr(d, k, float(keys.pop(k)))
+        if "multiple_scattering" in keys:
+            ms = keys.pop("multiple_scattering")
+            if isinstance(ms, dict):
+                ms = dict(ms)
+                d.multiple_scattering_res = int(ms.pop("res", -1))
+                if "paths" in ms:
+                    d.multiple_scattering_paths = int(ms.pop("paths"))
+                if ms:
+                    raise ValueError("march.multiple_scattering: unknown keys %s"
+                                     % ", ".join(sorted(ms)))
+            else:
+                d.multiple_scattering_res = -1 if ms else 0
+        if "pov37" in keys:
+            p = dict(keys.pop("pov37"))
+            for k in ("intervals", "samples", "aa_level"):
+                if k in p:
+                    setattr(d.pov37, k, int(p.pop(k)))
+            if "aa_threshold" in p:
+                d.pov37.aa_threshold = float(p.pop("aa_threshold"))
+            if "multiple_scattering" in p:
+                d.pov37.multiple_scattering = 1 if p.pop("multiple_scattering") else 0
+            if p:
+                raise ValueError("march.pov37: unknown keys %s" % ", ".join(sorted(p)))
+        if keys:
+            raise ValueError("march: unknown keys %s" % ", ".join(sorted(keys)))
+        _lib.lib().wisp_scene_set_march(self, ctypes.byref(d))
+
+    def add_solid(self, type, material=None, **keys):
+        """Appends a solid: the keys of a scene file's solid (type "plane"
+        with normal, offset; "sphere" with center, radius; "box" with min,
+        max; "cylinder" with base, cap, radius; "disc" with center, normal,
+        radius) and its material dict (color: a number, [r, g, b] or
+        {"texture": "checker", "color1", "color2", "size"}; ambient,
+        diffuse, phong, phong_size)."""
+        d = _lib.SolidDesc_t()
+        _lib.lib().wisp_solid_desc_default(ctypes.byref(d))
+        d.type = _choice("solid type", type, _SOLIDS)
+        allowed = _SOLID_KEYS[_SOLIDS[d.type]]
+        for k, v in keys.items():
+            if k not in allowed:
+                raise ValueError("a %s solid has no key %r (its keys: %s)"
+                                 % (_SOLIDS[d.type], k, ", ".join(allowed)))
+            setattr(d, k, _lib.D3(*[float(x) for x in v]) if k in _VECTORS else float(v))
+        m = dict(material or {})
+        if "color" in m:
+            c = m.pop("color")
+            if isinstance(c, dict):
+                c = dict(c)
+                _choice("color.texture", c.pop("texture", None), ("checker",))
+                d.checker = 1
+                for k in ("color1", "color2"):
+                    if k in c:
+                        setattr(d, k, _color(c.pop(k)))
+                if "size" in c:
+                    d.checker_size = float(c.pop("size"))
+                if c:
+                    raise ValueError("material.color: unknown keys %s" % ", ".join(sorted(c)))
+            else:
+                d.color = _color(c)
+        for k in ("ambient", "diffuse", "phong", "phong_size"):
+            if k in m:
+                setattr(d, k, float(m.pop(k)))
+        if m:
+            raise ValueError("material: unknown keys %s" % ", ".join(sorted(m)))
+        _lib.lib().wisp_scene_add_solid(self, ctypes.byref(d))
+
+    def set_sky(self, desc=None, **keys):
+        """The background's sky dome: the keys of a scene file's
+        background.sky (texture "gardner", seed, coverage, sharpness,
+        frequency, terms, sky, cloud, form "periodic" or "peachey", and
+        scale), as a dict desc or as keywords; neither: no sky (the plain
+        background colour)."""
+        keys = dict(desc or {}, **keys)
+        if not keys:
+            _lib.lib().wisp_scene_set_sky(self, None)
+            return
+        g = _lib.GardnerDesc_t()
+        _lib.lib().wisp_gardner_desc_default(ctypes.byref(g))
+        _choice("sky.texture", keys.pop("texture", "gardner"), ("gardner",))
+        if "form" in keys:
+            g.form = _choice("sky.form", keys.pop("form"), _FORMS)
+        for k in ("seed", "terms"):
+            if k in keys:
+                setattr(g, k, int(keys.pop(k)))
+        for k in ("coverage", "sharpness", "frequency"):
+            if k in keys:
+                setattr(g, k, float(keys.pop(k)))
+        for k in ("sky", "cloud"):
+            if k in keys:
+                setattr(g, k, (ctypes.c_float * 3)(*_color(keys.pop(k))))
+        scale = keys.pop("scale", None)
+        if keys:
+            raise ValueError("sky: unknown keys %s" % ", ".join(sorted(keys)))
+        _lib.lib().wisp_scene_set_sky(self, ctypes.byref(g))
+        if scale is not None:
+            _lib.lib().wisp_scene_set_sky_scale(self, float(scale))
+
+    def set_sky_light(self, on):
+        """Whether the background lights the volumes (a scene file's
+        sky_light)."""
+        _lib.lib().wisp_scene_set_sky_light(self, 1 if on else 0)
 
     def commit(self):
         """Ends the building: the scene may now be rendered and exported,

@@ -233,4 +233,46 @@ wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integra
     return scene_build_integrator(scene, integrator);
 }
 
+void wisp_march_desc_default(wisp_march_desc *march)
+{
+    if (march)
+        scene_build_march_default(march);
+}
+
+wisp_status wisp_scene_set_march(wisp_scene *scene, const wisp_march_desc *march)
+{
+    return scene_build_march(scene, march);
+}
+
+void wisp_solid_desc_default(wisp_solid_desc *solid)
+{
+    if (solid)
+        scene_build_solid_default(solid);
+}
+
+wisp_status wisp_scene_add_solid(wisp_scene *scene, const wisp_solid_desc *solid)
+{
+    return scene_build_add_solid(scene, solid);
+}
+
+wisp_status wisp_scene_set_view(wisp_scene *scene, double exposure, int view)
+{
+    return scene_build_view(scene, exposure, view);
+}
+
+wisp_status wisp_scene_set_sky(wisp_scene *scene, const wisp_gardner_desc *sky)
+{
+    return scene_build_sky(scene, sky);
+}
+
+wisp_status wisp_scene_set_sky_scale(wisp_scene *scene, double scale)
+{
+    return scene_build_sky_scale(scene, scale);
+}
+
+wisp_status wisp_scene_set_sky_light(wisp_scene *scene, int on)
+{
+    return scene_build_sky_light(scene, on);
+}
+
 wisp_status wisp_scene_commit(wisp_scene *scene) { return scene_build_commit(scene); }

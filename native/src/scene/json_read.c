@@ -297,19 +297,27 @@ wisp_status jr_number(const json_reader *r, const cJSON *it, const char *path, d
 }
 
 
-wisp_status jr_check_range(const json_reader *r, const char *path, double v, jr_range rg)
+int jr_range_why(double v, jr_range rg, char *why, size_t n)
 {
     char a[32], b[32], tail[128] = "";
     if (rg.what)
         snprintf(tail, sizeof tail, " (%s)", rg.what);
     if (rg.lo_open ? !(v > rg.lo) : !(v >= rg.lo))
-        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, rg.lo_open ? "%s must be greater than %s%s"
-                                                                       : "%s is below the minimum %s%s",
-                     jr_fmt_num(v, a), jr_fmt_num(rg.lo, b), tail);
-    if (rg.hi_open ? !(v < rg.hi) : !(v <= rg.hi))
-        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, rg.hi_open ? "%s must be less than %s%s"
-                                                                       : "%s is above the maximum %s%s",
-                     jr_fmt_num(v, a), jr_fmt_num(rg.hi, b), tail);
+        snprintf(why, n, rg.lo_open ? "%s must be greater than %s%s" : "%s is below the minimum %s%s",
+                 jr_fmt_num(v, a), jr_fmt_num(rg.lo, b), tail);
+    else if (rg.hi_open ? !(v < rg.hi) : !(v <= rg.hi))
+        snprintf(why, n, rg.hi_open ? "%s must be less than %s%s" : "%s is above the maximum %s%s",
+                 jr_fmt_num(v, a), jr_fmt_num(rg.hi, b), tail);
+    else
+        return 0;
+    return 1;
+}
+
+wisp_status jr_check_range(const json_reader *r, const char *path, double v, jr_range rg)
+{
+    char why[256];
+    if (jr_range_why(v, rg, why, sizeof why))
+        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "%s", why);
     return WISP_STATUS_OK;
 }
 

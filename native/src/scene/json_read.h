@@ -62,6 +62,10 @@ const cJSON *jr_get(const cJSON *obj, const char *key);
 wisp_status jr_check_object(const json_reader *r, const cJSON *obj, const char *path,
     const char *const *keys, size_t nkeys);
 wisp_status jr_number(const json_reader *r, const cJSON *it, const char *path, double *out);
+/* Whether v lies outside rg; if so, why (without a path) into why[n]:
+ * "40 is above the maximum 16 (what)".  The one wording of a range
+ * failure, for the reader's messages and the builder calls'. */
+int jr_range_why(double v, jr_range rg, char *why, size_t n);
 wisp_status jr_check_range(const json_reader *r, const char *path, double v, jr_range rg);
 wisp_status jr_double(const json_reader *r, const cJSON *obj, const char *parent, const char *key,
     double *dst, jr_range rg);

@@ -84,6 +84,7 @@ void scene_init_defaults(wisp_scene *s)
     s->background.type = BACKGROUND_COLOR;
     s->background.color = v3(0.62f, 0.7f, 0.8f); /* soft blue-grey */
     texture2d_gardner_default(&s->background.sky);
+    s->background.sky.size = sizeof s->background.sky;
     s->background.sky_scale = 1.0f;
 
     s->ambient = v3(0.1f, 0.1f, 0.1f);

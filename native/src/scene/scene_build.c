@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "context.h"
+#include "scene_keys.h"
 #include "struct_size.h"
 #include "volume.h"
 
@@ -18,7 +19,7 @@
 #define BUILD_LIGHTS_MAX 4096
 #define BUILD_NUM_MAX 1e30
 
-static wisp_status check_building(const wisp_scene *s, const char *call)
+wisp_status scene_build_check(const wisp_scene *s, const char *call)
 {
     if (!s)
         return WISP_STATUS_INVALID_ARGUMENT;
@@ -124,7 +125,7 @@ wisp_status scene_build_create(wisp_context *ctx, wisp_scene **out)
 wisp_status scene_build_camera(wisp_scene *s, const wisp_camera_desc *cam)
 {
     static const char *call = "wisp_scene_set_camera";
-    wisp_status st = check_building(s, call);
+    wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
     if (!cam)
@@ -213,7 +214,7 @@ static wisp_status build_light(wisp_context *ctx, size_t i, const wisp_light_des
 
 wisp_status scene_build_lights(wisp_scene *s, const wisp_light_desc *lights, size_t count)
 {
-    wisp_status st = check_building(s, "wisp_scene_set_lights");
+    wisp_status st = scene_build_check(s, "wisp_scene_set_lights");
     if (st)
         return st;
     if (count > BUILD_LIGHTS_MAX || (count && !lights))
@@ -292,7 +293,7 @@ wisp_status scene_build_add_volume(wisp_scene *s, const char *name, wisp_volume 
                                    const wisp_optics_desc *optics)
 {
     static const char *call = "wisp_scene_add_volume";
-    wisp_status st = check_building(s, call);
+    wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
     if (!volume)
@@ -344,7 +345,7 @@ wisp_status scene_build_add_volume(wisp_scene *s, const char *name, wisp_volume 
 wisp_status scene_build_background(wisp_scene *s, const double color[3], const double ambient[3])
 {
     static const char *call = "wisp_scene_set_background";
-    wisp_status st = check_building(s, call);
+    wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
     if (!color || !ambient || !colour_ok(color) || !colour_ok(ambient))
@@ -359,7 +360,7 @@ wisp_status scene_build_background(wisp_scene *s, const double color[3], const d
 wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp)
 {
     static const char *call = "wisp_scene_set_image";
-    wisp_status st = check_building(s, call);
+    wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
     if (width < 1 || height < 1 || width > 65536 || height > 65536 || spp < 1 || spp > 65536)
@@ -375,7 +376,7 @@ wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp)
 wisp_status scene_build_integrator(wisp_scene *s, wisp_integrator integrator)
 {
     static const char *call = "wisp_scene_set_integrator";
-    wisp_status st = check_building(s, call);
+    wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
     if (integrator != WISP_INTEGRATOR_EXACT && integrator != WISP_INTEGRATOR_POV37 &&
@@ -386,9 +387,100 @@ wisp_status scene_build_integrator(wisp_scene *s, wisp_integrator integrator)
     return WISP_STATUS_OK;
 }
 
+wisp_status scene_set_view(const scene_site *site, wisp_scene *s, double exposure, int view)
+{
+    wisp_status st = site_range(site, "exposure", exposure, scene_key_exposure);
+    if (st)
+        return st;
+    if (view != WISP_VIEW_STANDARD && view != WISP_VIEW_FILMIC)
+        return site_fail(site, "view", "%d is not standard (0) or filmic (1)", view);
+    s->exposure = exposure;
+    s->view = (wisp_view)view;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_view(wisp_scene *s, double exposure, int view)
+{
+    static const char *call = "wisp_scene_set_view";
+    wisp_status st = scene_build_check(s, call);
+    if (st)
+        return st;
+    scene_site site = scene_site_call(s->ctx, call);
+    return scene_set_view(&site, s, exposure, view);
+}
+
+wisp_status scene_set_sky(const scene_site *site, wisp_scene *s, const wisp_gardner_desc *g)
+{
+    if (!g) {
+        s->background.type = BACKGROUND_COLOR;
+        return WISP_STATUS_OK;
+    }
+    const double sky[3] = {g->sky[0], g->sky[1], g->sky[2]};
+    const double cloud[3] = {g->cloud[0], g->cloud[1], g->cloud[2]};
+    wisp_status st;
+    if ((st = site_range(site, "coverage", g->coverage, scene_key_sky_coverage)) ||
+        (st = site_range(site, "sharpness", g->sharpness, scene_key_sky_coverage)) ||
+        (st = site_range(site, "frequency", g->frequency, scene_key_sky_frequency)) ||
+        (st = site_int(site, "terms", g->terms, scene_key_sky_terms.lo, scene_key_sky_terms.hi)) ||
+        (st = site_color(site, "sky", sky)) || (st = site_color(site, "cloud", cloud)))
+        return st;
+    if (g->form != WISP_GARDNER_PERIODIC && g->form != WISP_GARDNER_PEACHEY)
+        return site_fail(site, "form", "%d is not periodic (0) or peachey (1)", g->form);
+    s->background.sky = *g;
+    s->background.sky.size = sizeof *g;
+    s->background.type = BACKGROUND_SKY;
+    return WISP_STATUS_OK;
+}
+
+wisp_status scene_build_sky(wisp_scene *s, const wisp_gardner_desc *sky)
+{
+    static const char *call = "wisp_scene_set_sky";
+    wisp_status st = scene_build_check(s, call);
+    if (st)
+        return st;
+    wisp_gardner_desc g;
+    memcpy(&g, &s->background.sky, sizeof g);
+    /* the struct has had its size field from its first sized version on */
+    if (sky && (st = struct_size_read(s->ctx, "wisp_gardner_desc", &g, sizeof g, sky, sizeof g)))
+        return st;
+    scene_site site = scene_site_call(s->ctx, call);
+    return scene_set_sky(&site, s, sky ? &g : NULL);
+}
+
+wisp_status scene_set_sky_scale(const scene_site *site, wisp_scene *s, double scale)
+{
+    wisp_status st = site_range(site, "scale", scale, scene_key_sky_scale);
+    if (!st)
+        s->background.sky_scale = (float)scale;
+    return st;
+}
+
+wisp_status scene_build_sky_scale(wisp_scene *s, double scale)
+{
+    static const char *call = "wisp_scene_set_sky_scale";
+    wisp_status st = scene_build_check(s, call);
+    if (st)
+        return st;
+    scene_site site = scene_site_call(s->ctx, call);
+    return scene_set_sky_scale(&site, s, scale);
+}
+
+wisp_status scene_build_sky_light(wisp_scene *s, int on)
+{
+    static const char *call = "wisp_scene_set_sky_light";
+    wisp_status st = scene_build_check(s, call);
+    if (st)
+        return st;
+    if (on != 0 && on != 1)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
+                         "%s: on: %d is not 0 (false) or 1 (true)", call, on);
+    s->sky_light = on;
+    return WISP_STATUS_OK;
+}
+
 wisp_status scene_build_commit(wisp_scene *s)
 {
-    wisp_status st = check_building(s, "wisp_scene_commit");
+    wisp_status st = scene_build_check(s, "wisp_scene_commit");
     if (st)
         return st;
     s->building = 0;

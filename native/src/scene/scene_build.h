@@ -1,14 +1,22 @@
-/* scene_build.h: making a scene piece by piece (scene_build.c), what
- * wisp.h's builder calls (wisp_scene_create, wisp_scene_set_camera,
- * wisp_scene_set_lights, wisp_scene_add_volume, wisp_scene_set_background,
- * wisp_scene_set_image, wisp_scene_set_integrator, wisp_scene_commit) do,
+/* scene_build.h: making a scene piece by piece (scene_build.c, with the
+ * march settings in scene_build_march.c and the solids in
+ * scene_build_solid.c), what wisp.h's builder calls (wisp_scene_create and
+ * the wisp_scene_set_* and wisp_scene_add_* calls, wisp_scene_commit) do,
  * with their contracts (wisp.h is the manual).  Every setter checks its
  * values as the scene reader checks the same keys and names the field in
- * its message ("wisp_scene_set_camera: fov 190 is outside (0, 180)"). */
+ * its message ("wisp_scene_set_march: table_res: 1 is below the minimum 2").
+ *
+ * The scene_set_* and scene_add_* functions hold the checks and take a
+ * scene_site (scene_site.h): the scene file reader calls them too, with its
+ * JSON path for the messages, so that a key is checked in one place.  They
+ * do not ask whether the scene is still being built; the scene_build_*
+ * functions, one per public call, do, and read the caller's struct by its
+ * size. */
 #ifndef WISP_SCENE_BUILD_H
 #define WISP_SCENE_BUILD_H
 
 #include "scene.h"
+#include "scene_site.h"
 
 /* wisp_camera_desc_default, wisp_light_desc_default, wisp_optics_desc_default */
 void scene_build_camera_default(wisp_camera_desc *cam);
@@ -23,5 +31,31 @@ wisp_status scene_build_background(wisp_scene *s, const double color[3], const d
 wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp);
 wisp_status scene_build_integrator(wisp_scene *s, wisp_integrator integrator);
 wisp_status scene_build_commit(wisp_scene *s);
+
+/* INVALID_ARGUMENT, naming call, unless s is being built (made by
+ * scene_build_create and not yet committed). */
+wisp_status scene_build_check(const wisp_scene *s, const char *call);
+
+/* The march settings (scene_build_march.c): m as a descriptor; the
+ * defaults; d checked and stored (every field). */
+void scene_march_desc_of(const march_settings *m, wisp_march_desc *d);
+void scene_build_march_default(wisp_march_desc *d);
+wisp_status scene_set_march(const scene_site *site, wisp_scene *s, const wisp_march_desc *d);
+wisp_status scene_build_march(wisp_scene *s, const wisp_march_desc *march);
+
+/* Solids (scene_build_solid.c): the defaults; d checked and appended. */
+void scene_build_solid_default(wisp_solid_desc *d);
+wisp_status scene_add_solid(const scene_site *site, wisp_scene *s, const wisp_solid_desc *d);
+wisp_status scene_build_add_solid(wisp_scene *s, const wisp_solid_desc *solid);
+
+/* The PNG output's exposure and view (fields "exposure", "view"). */
+wisp_status scene_set_view(const scene_site *site, wisp_scene *s, double exposure, int view);
+wisp_status scene_build_view(wisp_scene *s, double exposure, int view);
+/* The sky dome's texture (NULL: the plain colour) and its scale. */
+wisp_status scene_set_sky(const scene_site *site, wisp_scene *s, const wisp_gardner_desc *g);
+wisp_status scene_build_sky(wisp_scene *s, const wisp_gardner_desc *sky);
+wisp_status scene_set_sky_scale(const scene_site *site, wisp_scene *s, double scale);
+wisp_status scene_build_sky_scale(wisp_scene *s, double scale);
+wisp_status scene_build_sky_light(wisp_scene *s, int on);
 
 #endif
