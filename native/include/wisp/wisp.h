@@ -761,11 +761,15 @@ typedef enum wisp_integrator {
  * 640 x 360, 1 sample, the default sun, the default background, no
  * volumes and the placeholder camera (from the front, slightly above,
  * 6 m from the origin, fov 40; a builder scene is not framed for you).
- * Each setter replaces its part (add_volume appends); values are checked
- * as the reader checks the same keys, a failed call changes nothing and
- * its message names the call and the field.  wisp_scene_commit ends the
- * building: only then may the scene be rendered or exported, and after it
- * every setter fails.  A scene from a file is committed when it loads. */
+ * Each setter replaces its part (add_volume and add_solid append); values
+ * are checked as the reader checks the same keys (the reader calls the same
+ * checks for the march settings, the solids, the sky and the view), a
+ * failed call changes nothing and its message names the call and the field
+ * ("wisp_scene_set_march: table_res: 1 is below the minimum 2").  The
+ * descriptors' fields are named as the scene file's keys
+ * (docs/scene-format.md).  wisp_scene_commit ends the building: only then
+ * may the scene be rendered or exported, and after it every setter fails.
+ * A scene from a file is committed when it loads. */
 typedef struct wisp_camera_desc {
     size_t size;        /* sizeof(wisp_camera_desc), set by wisp_camera_desc_default */
     int orthographic;   /* 0 perspective, 1 orthographic */

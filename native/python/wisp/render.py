@@ -9,7 +9,7 @@ from ._handle import Handle
 from .context import default_context
 from .grid import _View
 
-INTEGRATORS = {"scene": -1, "exact": 0, "pov37": 1}
+INTEGRATORS = {"scene": -1, "exact": 0, "pov37": 1, "path": 2}
 VIEWS = {"standard": 0, "filmic": 1, "linear": 2}  # wisp_view
 
 
