@@ -103,6 +103,62 @@ static int same_image(const wisp_image *a, const wisp_image *b)
     return memcmp(wisp_image_pixels_const(a), wisp_image_pixels_const(b), n * sizeof(float)) == 0;
 }
 
+/* The new descriptors' size rule, NULL and the sky's reset: a struct whose
+ * size is 0 (not filled by its _default) is refused with a message naming
+ * the struct; set_march(NULL) is the defaults; set_sky(NULL) is the plain
+ * colour again (the picture of a scene that never had a sky, exactly);
+ * wisp_texture_gardner reads a desc of unknown size as the defaults. */
+static void sized_structs(wisp_context *ctx)
+{
+    wisp_scene *s = NULL, *plain = NULL;
+    CHECK_OK(ctx, wisp_scene_create(ctx, &s));
+    CHECK_OK(ctx, wisp_scene_create(ctx, &plain));
+    wisp_march_desc m;
+    wisp_march_desc_default(&m);
+    CHECK(m.size == sizeof m && m.table_res == 64 && m.shadows == 2 && m.cache == 0);
+    m.size = 0;
+    CHECK(wisp_scene_set_march(s, &m) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_march_desc: size 0") != NULL);
+    CHECK_OK(ctx, wisp_scene_set_march(s, NULL));
+    wisp_solid_desc so;
+    memset(&so, 0, sizeof so);
+    CHECK(wisp_scene_add_solid(s, &so) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_solid_desc: size 0") != NULL);
+    CHECK(wisp_scene_add_solid(s, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    wisp_solid_desc_default(&so);
+    so.type = 7;
+    CHECK(wisp_scene_add_solid(s, &so) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_scene_add_solid: type: 7 is not plane") != NULL);
+    wisp_gardner_desc g;
+    wisp_gardner_desc_default(&g);
+    CHECK(g.size == sizeof g && g.terms == 7);
+    g.size = 3;
+    CHECK(wisp_scene_set_sky(s, &g) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_gardner_desc: size 3") != NULL);
+    float a[3], b[3];
+    wisp_texture_gardner(&g, 0.3f, 0.7f, a);
+    wisp_texture_gardner(NULL, 0.3f, 0.7f, b);
+    CHECK(memcmp(a, b, sizeof a) == 0);
+    wisp_gardner_desc_default(&g);
+    g.coverage = 0.8f;
+    CHECK_OK(ctx, wisp_scene_set_sky(s, &g));
+    CHECK_OK(ctx, wisp_scene_set_sky(s, NULL));
+    CHECK(wisp_scene_set_sky_light(s, 2) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(wisp_scene_set_view(s, 0, 2) == WISP_STATUS_INVALID_ARGUMENT); /* linear has no key */
+    CHECK_OK(ctx, wisp_scene_set_image(s, 16, 10, 1));
+    CHECK_OK(ctx, wisp_scene_set_image(plain, 16, 10, 1));
+    CHECK_OK(ctx, wisp_scene_commit(s));
+    CHECK_OK(ctx, wisp_scene_commit(plain));
+    wisp_image *x = NULL, *y = NULL;
+    CHECK_OK(ctx, wisp_render(s, NULL, NULL, NULL, &x));
+    CHECK_OK(ctx, wisp_render(plain, NULL, NULL, NULL, &y));
+    CHECK(same_image(x, y));
+    wisp_image_destroy(x);
+    wisp_image_destroy(y);
+    wisp_scene_destroy(s);
+    wisp_scene_destroy(plain);
+}
+
 int main(void)
 {
     wisp_context *ctx = NULL;
@@ -154,7 +210,7 @@ int main(void)
     o.phase = phase_index("hg");
     o.phase_params[0] = 1.0; /* g's bound 1 is open */
     CHECK(wisp_scene_add_volume(s, "a", v, &o) == WISP_STATUS_INVALID_ARGUMENT);
-    CHECK(strstr(wisp_context_last_error(ctx), "hg.g") != NULL);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_scene_add_volume: optics.phase.g: 1 must be less than 1") != NULL);
     CHECK(wisp_scene_volume_count(s) == 0);
     CHECK_OK(ctx, wisp_scene_add_volume(s, NULL, v, NULL));
     CHECK(!strcmp(wisp_scene_volume_name(s, 0), "volume0"));
@@ -163,7 +219,7 @@ int main(void)
     wisp_camera_desc_default(&cam);
     cam.fov = 180;
     CHECK(wisp_scene_set_camera(s, &cam) == WISP_STATUS_INVALID_ARGUMENT);
-    CHECK(strstr(wisp_context_last_error(ctx), "fov 180") != NULL);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_scene_set_camera: fov: 180 must be less than 180") != NULL);
     wisp_light_desc l;
     wisp_light_desc_default(&l);
     l.direction[0] = l.direction[1] = l.direction[2] = 0;
@@ -173,6 +229,7 @@ int main(void)
     CHECK_OK(ctx, wisp_scene_commit(s));
     CHECK(wisp_scene_commit(s) == WISP_STATUS_INVALID_ARGUMENT);
     wisp_scene_destroy(s);
+    sized_structs(ctx);
     wisp_context_destroy(ctx);
     return check_summary();
 }

@@ -122,6 +122,44 @@ wisp_status scene_build_create(wisp_context *ctx, wisp_scene **out)
     return WISP_STATUS_OK;
 }
 
+wisp_status scene_set_camera(const scene_site *site, wisp_scene *s, const wisp_camera_desc *c)
+{
+    wisp_status st;
+    if ((st = site_vec(site, "position", c->position)) || (st = site_vec(site, "look_at", c->look_at)) ||
+        (st = site_vec(site, "up", c->up)))
+        return st;
+    scene_camera sc = s->camera;
+    sc.type = c->orthographic ? CAMERA_ORTHOGRAPHIC : CAMERA_PERSPECTIVE;
+    sc.position = to_v3(c->position);
+    sc.look_at = to_v3(c->look_at);
+    sc.up = to_v3(c->up);
+    if (!(v3_len(sc.up) > 0))
+        return site_fail(site, "up", "is the zero vector");
+    if (c->orthographic) {
+        if ((st = site_range(site, "width", c->width, scene_key_camera_width)))
+            return st;
+        sc.width = (float)c->width;
+    } else {
+        if ((st = site_range(site, "fov", c->fov, scene_key_camera_fov)))
+            return st;
+        sc.fov = (float)c->fov;
+    }
+    vec3 dir = v3_sub(sc.look_at, sc.position);
+    float dl = v3_len(dir), ul = v3_len(sc.up);
+    if (!(dl > 0))
+        return site_fail(site, "look_at",
+                         "is the camera's position [%g, %g, %g]; the camera needs a direction to look in",
+                         sc.position.x, sc.position.y, sc.position.z);
+    if (!(v3_len(v3_cross(v3_scale(dir, 1.0f / dl), v3_scale(sc.up, 1.0f / ul))) > 1e-4f))
+        return site_fail(site, "up",
+                         "the camera looks along its up vector [%g, %g, %g] (from [%g, %g, %g] to [%g, "
+                         "%g, %g]), so the image has no up; choose an up that is not parallel to the view",
+                         sc.up.x, sc.up.y, sc.up.z, sc.position.x, sc.position.y, sc.position.z,
+                         sc.look_at.x, sc.look_at.y, sc.look_at.z);
+    s->camera = sc;
+    return WISP_STATUS_OK;
+}
+
 wisp_status scene_build_camera(wisp_scene *s, const wisp_camera_desc *cam)
 {
     static const char *call = "wisp_scene_set_camera";
@@ -134,31 +172,58 @@ wisp_status scene_build_camera(wisp_scene *s, const wisp_camera_desc *cam)
     scene_build_camera_default(&c);
     if ((st = struct_size_read(s->ctx, "wisp_camera_desc", &c, sizeof c, cam, sizeof c)))
         return st;
-    if (!finite3(c.position) || !finite3(c.look_at) || !finite3(c.up))
-        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: position, look_at and up must be finite", call);
-    scene_camera sc = s->camera;
-    sc.type = c.orthographic ? CAMERA_ORTHOGRAPHIC : CAMERA_PERSPECTIVE;
-    sc.position = to_v3(c.position);
-    sc.look_at = to_v3(c.look_at);
-    sc.up = to_v3(c.up);
-    if (!(v3_len(sc.up) > 0))
-        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: up is the zero vector", call);
-    if (!(v3_len(v3_sub(sc.look_at, sc.position)) > 0))
-        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: position and look_at are the same point", call);
-    if (c.orthographic) {
-        if (!(c.width > 0 && c.width <= BUILD_NUM_MAX))
-            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: width %g must be above 0 (metres)", call, c.width);
-        sc.width = (float)c.width;
-    } else {
-        if (!(c.fov > 0 && c.fov < 180))
-            return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: fov %g is outside (0, 180) degrees", call, c.fov);
-        sc.fov = (float)c.fov;
+    scene_site site = scene_site_call(s->ctx, call);
+    return scene_set_camera(&site, s, &c);
+}
+
+/* field, or "lights[i].field" for a builder call, whose site names the call */
+static const char *light_field(char buf[JR_PATH_MAX], const char *prefix, const char *field)
+{
+    snprintf(buf, JR_PATH_MAX, "%s%s", prefix, field);
+    return buf;
+}
+
+wisp_status scene_set_light(const scene_site *site, const char *prefix, const wisp_light_desc *in,
+                            scene_light *l)
+{
+    const wisp_light_desc *d = in;
+    char f[JR_PATH_MAX];
+    wisp_status st;
+    scene_light_default(l);
+    if ((st = site_color(site, light_field(f, prefix, "color"), d->color)))
+        return st;
+    l->color = to_v3(d->color);
+    if (d->point) {
+        if ((st = site_vec(site, light_field(f, prefix, "position"), d->position)) ||
+            (st = site_range(site, light_field(f, prefix, "fade_distance"), d->fade_distance,
+                             scene_key_fade_distance)) ||
+            (st = site_range(site, light_field(f, prefix, "fade_power"), d->fade_power,
+                             scene_key_fade_power)))
+            return st;
+        l->type = LIGHT_POINT;
+        l->position = to_v3(d->position);
+        l->fade_distance = (float)d->fade_distance;
+        l->fade_power = (float)d->fade_power;
+        return WISP_STATUS_OK;
     }
-    s->camera = sc;
+    if ((st = site_range(site, light_field(f, prefix, "angle"), d->angle, scene_key_sun_angle)) ||
+        (st = site_vec(site, light_field(f, prefix, "direction"), d->direction)))
+        return st;
+    double len = sqrt(d->direction[0] * d->direction[0] + d->direction[1] * d->direction[1] +
+                      d->direction[2] * d->direction[2]);
+    if (!(len > 1e-12))
+        return site_fail(site, light_field(f, prefix, "direction"),
+                         "is the zero vector; a direction needs a length");
+    l->type = LIGHT_DIRECTIONAL;
+    /* normalised in double, then rounded; the default sun's direction (a
+     * file's light without "direction", wisp_light_desc_default's) is a unit
+     * vector in float already and is kept as it is, which renormalising
+     * would move by an ulp */
+    const vec3 def = l->direction;
+    if (d->direction[0] != def.x || d->direction[1] != def.y || d->direction[2] != def.z)
+        l->direction = v3((float)(d->direction[0] / len), (float)(d->direction[1] / len),
+                          (float)(d->direction[2] / len));
+    l->angle = (float)d->angle;
     return WISP_STATUS_OK;
 }
 
@@ -171,45 +236,10 @@ static wisp_status build_light(wisp_context *ctx, size_t i, const wisp_light_des
     wisp_status st = struct_size_read(ctx, "wisp_light_desc", &d, sizeof d, in, sizeof d);
     if (st)
         return st;
-    scene_light_default(l);
-    if (!colour_ok(d.color))
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: lights[%zu].color must be finite and >= 0", call, i);
-    l->color = to_v3(d.color);
-    if (d.point) {
-        if (!finite3(d.position))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: lights[%zu].position must be finite", call, i);
-        if (!(d.fade_distance >= 0 && d.fade_distance <= BUILD_NUM_MAX))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: lights[%zu].fade_distance %g must be >= 0 (metres; 0: no fade)",
-                             call, i, d.fade_distance);
-        if (!(d.fade_power > 0 && d.fade_power <= 100))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: lights[%zu].fade_power %g is outside (0, 100]", call, i,
-                             d.fade_power);
-        l->type = LIGHT_POINT;
-        l->position = to_v3(d.position);
-        l->fade_distance = (float)d.fade_distance;
-        l->fade_power = (float)d.fade_power;
-        return WISP_STATUS_OK;
-    }
-    double len = finite3(d.direction) ? sqrt(d.direction[0] * d.direction[0] +
-                                             d.direction[1] * d.direction[1] +
-                                             d.direction[2] * d.direction[2])
-                                      : 0.0;
-    if (!(len > 1e-12))
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: lights[%zu].direction is the zero vector or not finite", call, i);
-    if (!(d.angle >= 0 && d.angle < 180))
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: lights[%zu].angle %g is outside [0, 180) degrees", call, i, d.angle);
-    l->type = LIGHT_DIRECTIONAL;
-    /* normalised in double, then rounded, as the reader does */
-    l->direction = v3((float)(d.direction[0] / len), (float)(d.direction[1] / len),
-                      (float)(d.direction[2] / len));
-    l->angle = (float)d.angle;
-    return WISP_STATUS_OK;
+    char prefix[48];
+    snprintf(prefix, sizeof prefix, "lights[%zu].", i);
+    scene_site site = scene_site_call(ctx, call);
+    return scene_set_light(&site, prefix, &d, l);
 }
 
 wisp_status scene_build_lights(wisp_scene *s, const wisp_light_desc *lights, size_t count)
@@ -241,6 +271,44 @@ static int name_char_ok(char c)
            c == '-' || c == '.';
 }
 
+wisp_status scene_set_optics(const scene_site *site, const wisp_optics_desc *d, scene_optics *o,
+                             int *self_shadow, volume_shadow *shadow)
+{
+    wisp_status st;
+    scene_optics_default(o);
+    if ((st = site_color(site, "optics.absorption", d->absorption)) ||
+        (st = site_color(site, "optics.scattering", d->scattering)) ||
+        (st = site_color(site, "optics.emission", d->emission)) ||
+        (st = site_range(site, "optics.extinction", d->extinction, scene_key_extinction)))
+        return st;
+    if (d->phase >= phase_kind_count)
+        return site_fail(site, "optics.phase", "%zu is not a row of the phase table (0..%zu)",
+                         d->phase, phase_kind_count - 1);
+    if (d->self_shadow != 0 && d->self_shadow != 1)
+        return site_fail(site, "self_shadow", "%d is not 0 (false) or 1 (true)", d->self_shadow);
+    if (d->shadow < 0 || d->shadow > 2)
+        return site_fail(site, "shadow", "%d is not density (0), bounds (1) or none (2)", d->shadow);
+    const phase_kind *k = phase_kinds[d->phase];
+    phase_init(&o->phase, k);
+    for (int i = 0; i < k->nparams; i++) {
+        const phase_param *pr = &k->params[i];
+        char f[JR_PATH_MAX];
+        snprintf(f, sizeof f, "optics.phase.%s", pr->name);
+        if ((st = site_range(site, f, d->phase_params[i],
+                             (jr_range){pr->min, pr->max, pr->min_open, pr->max_open, pr->help})))
+            return st;
+        o->phase.p[i] = (float)d->phase_params[i];
+    }
+    phase_prepare(&o->phase);
+    o->absorption = to_v3(d->absorption);
+    o->scattering = to_v3(d->scattering);
+    o->emission = to_v3(d->emission);
+    o->extinction = (float)d->extinction;
+    *self_shadow = d->self_shadow;
+    *shadow = (volume_shadow)d->shadow;
+    return WISP_STATUS_OK;
+}
+
 static wisp_status build_optics(wisp_context *ctx, const wisp_optics_desc *in, scene_optics *o,
                                 int *self_shadow, volume_shadow *shadow)
 {
@@ -250,43 +318,8 @@ static wisp_status build_optics(wisp_context *ctx, const wisp_optics_desc *in, s
     wisp_status st;
     if (in && (st = struct_size_read(ctx, "wisp_optics_desc", &d, sizeof d, in, sizeof d)))
         return st;
-    scene_optics_default(o);
-    if (!colour_ok(d.absorption) || !colour_ok(d.scattering) || !colour_ok(d.emission))
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: optics absorption, scattering and emission must be finite and >= 0",
-                         call);
-    if (!(d.extinction >= 0 && d.extinction <= BUILD_NUM_MAX))
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: optics extinction %g must be >= 0", call, d.extinction);
-    if (d.phase >= phase_kind_count)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: optics phase %zu is not a row of the phase table (0..%zu)", call,
-                         d.phase, phase_kind_count - 1);
-    if (d.shadow < 0 || d.shadow > 2)
-        return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: optics shadow %d is not density (0), bounds (1) or none (2)", call,
-                         d.shadow);
-    const phase_kind *k = phase_kinds[d.phase];
-    phase_init(&o->phase, k);
-    for (int i = 0; i < k->nparams; i++) {
-        float v = (float)d.phase_params[i];
-        if (!isfinite(d.phase_params[i]) || !phase_param_ok(&k->params[i], v))
-            return wisp_fail(ctx, WISP_STATUS_INVALID_ARGUMENT,
-                             "%s: optics phase %s.%s: %g is outside its range [%g, %g]%s", call,
-                             k->name, k->params[i].name, d.phase_params[i],
-                             (double)k->params[i].min, (double)k->params[i].max,
-                             k->params[i].min_open || k->params[i].max_open
-                                 ? " (an open bound is itself outside)" : "");
-        o->phase.p[i] = v;
-    }
-    phase_prepare(&o->phase);
-    o->absorption = to_v3(d.absorption);
-    o->scattering = to_v3(d.scattering);
-    o->emission = to_v3(d.emission);
-    o->extinction = (float)d.extinction;
-    *self_shadow = d.self_shadow != 0;
-    *shadow = (volume_shadow)d.shadow;
-    return WISP_STATUS_OK;
+    scene_site site = scene_site_call(ctx, call);
+    return scene_set_optics(&site, &d, o, self_shadow, shadow);
 }
 
 wisp_status scene_build_add_volume(wisp_scene *s, const char *name, wisp_volume *volume,

@@ -36,6 +36,15 @@ wisp_status scene_build_commit(wisp_scene *s);
  * scene_build_create and not yet committed). */
 wisp_status scene_build_check(const wisp_scene *s, const char *call);
 
+/* The camera, one light (its fields named prefix + key: "" for a scene
+ * file, whose site is the light's path, "lights[2]." for a builder call),
+ * and a volume's optics with its self_shadow and shadow. */
+wisp_status scene_set_camera(const scene_site *site, wisp_scene *s, const wisp_camera_desc *c);
+wisp_status scene_set_light(const scene_site *site, const char *prefix, const wisp_light_desc *d,
+                            scene_light *l);
+wisp_status scene_set_optics(const scene_site *site, const wisp_optics_desc *d, scene_optics *o,
+                             int *self_shadow, volume_shadow *shadow);
+
 /* The march settings (scene_build_march.c): m as a descriptor; the
  * defaults; d checked and stored (every field). */
 void scene_march_desc_of(const march_settings *m, wisp_march_desc *d);

@@ -81,6 +81,25 @@ static wisp_status read_image(const json_reader *r, const cJSON *img, wisp_scene
     return WISP_STATUS_OK;
 }
 
+static void put3(double d[3], vec3 v)
+{
+    d[0] = v.x;
+    d[1] = v.y;
+    d[2] = v.z;
+}
+
+/* A colour key into a double[3] (jr_color reads floats, which the
+ * builder's cast back to float keeps exactly). */
+static wisp_status rd_color(const json_reader *r, const cJSON *obj, const char *path, const char *key,
+                            double dst[3])
+{
+    vec3 c = v3_from_d(dst);
+    wisp_status st = jr_color(r, obj, path, key, &c);
+    if (!st)
+        put3(dst, c);
+    return st;
+}
+
 /* Union of the volumes' world bounds, or [-1,1]^3 when there are none. */
 static aabb volumes_union(const wisp_scene *s)
 {
@@ -127,14 +146,11 @@ static wisp_status read_camera(const json_reader *r, const cJSON *cam, wisp_scen
         if (!st)
             st = jr_vec(r, cam, "camera", "up", &c->up, NULL);
         if (!st)
-            st = jr_float(r, cam, "camera", "fov", &c->fov,
-                          (jr_range){0, 180, 1, 1, "the horizontal angle in degrees, strictly between 0 and 180"});
+            st = jr_float(r, cam, "camera", "fov", &c->fov, scene_key_camera_fov);
         if (!st)
-            st = jr_float(r, cam, "camera", "width", &c->width, (jr_range){0, JR_NUM_MAX, 1, 0, "metres"});
+            st = jr_float(r, cam, "camera", "width", &c->width, scene_key_camera_width);
         if (st)
             return st;
-        if (!(v3_len(c->up) > 0))
-            return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, "camera.up", "is the zero vector");
     }
 
     /* Defaults that frame the volumes: the bounding sphere of their union
@@ -162,19 +178,17 @@ static wisp_status read_camera(const json_reader *r, const cJSON *cam, wisp_scen
         c->width = 2.3f * radius * (aspect > 1.0f ? aspect : 1.0f);
     }
 
-    vec3 dir = v3_sub(c->look_at, c->position);
-    float dl = v3_len(dir), ul = v3_len(c->up);
-    if (!(dl > 0))
-        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, "camera.look_at",
-                     "is the camera's position [%g, %g, %g]; the camera needs a direction to look in",
-                     c->position.x, c->position.y, c->position.z);
-    if (!(v3_len(v3_cross(v3_scale(dir, 1.0f / dl), v3_scale(c->up, 1.0f / ul))) > 1e-4f))
-        return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, "camera.up",
-                     "the camera looks along its up vector [%g, %g, %g] (from [%g, %g, %g] to [%g, %g, %g]), "
-                     "so the image has no up; choose an up that is not parallel to the view",
-                     c->up.x, c->up.y, c->up.z, c->position.x, c->position.y, c->position.z, c->look_at.x,
-                     c->look_at.y, c->look_at.z);
-    return WISP_STATUS_OK;
+    /* the framed camera, checked by the builder's camera check */
+    wisp_camera_desc d;
+    scene_build_camera_default(&d);
+    d.orthographic = c->type == CAMERA_ORTHOGRAPHIC;
+    put3(d.position, c->position);
+    put3(d.look_at, c->look_at);
+    put3(d.up, c->up);
+    d.fov = c->fov;
+    d.width = c->width;
+    scene_site site = {r->ctx, r, "camera"};
+    return scene_set_camera(&site, s, &d);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -250,25 +264,27 @@ static wisp_status read_background(const json_reader *r, const cJSON *bg, wisp_s
     return st;
 }
 
+/* One light: its keys' types, which keys its type takes, and their ranges
+ * here; the builder's scene_set_light checks the rest (a direction's
+ * length) and makes it. */
 static wisp_status read_light(const json_reader *r, const cJSON *jl, const char *path, scene_light *l)
 {
     static const char *const keys[] = {"type", "direction", "position", "color", "fade_distance",
                                        "fade_power", "angle"};
     static const char *const types[] = {"directional", "point"};
-    scene_light_default(l);
+    wisp_light_desc d;
+    scene_build_light_default(&d);
     int type = 0;
     wisp_status st = jr_check_object(r, jl, path, keys, COUNT(keys));
     if (!st)
         st = jr_enum(r, jl, path, "type", types, COUNT(types), &type);
     if (st)
         return st;
-    l->type = type ? LIGHT_POINT : LIGHT_DIRECTIONAL;
+    d.point = type;
     char p[JR_PATH_MAX];
-    if (l->type == LIGHT_DIRECTIONAL) {
+    if (!d.point) {
         static const char *const point_only[] = {"position", "fade_distance", "fade_power"};
-        if (!st)
-            st = jr_float(r, jl, path, "angle", &l->angle,
-                          (jr_range){0, 180, 0, 1, "the sun's angular diameter, degrees"});
+        st = jr_double(r, jl, path, "angle", &d.angle, scene_key_sun_angle);
         if (st)
             return st;
         for (size_t i = 0; i < COUNT(point_only); i++)
@@ -279,7 +295,7 @@ static wisp_status read_light(const json_reader *r, const cJSON *jl, const char 
                              "the way its light travels, or make it \"type\": \"point\")",
                              point_only[i]);
             }
-        st = jr_direction(r, jl, path, "direction", &l->direction);
+        st = jr_vecd(r, jl, path, "direction", d.direction, NULL);
     } else {
         if (jr_get(jl, "direction") || jr_get(jl, "angle")) {
             jr_path_key(p, path, jr_get(jl, "direction") ? "direction" : "angle");
@@ -288,15 +304,17 @@ static wisp_status read_light(const json_reader *r, const cJSON *jl, const char 
         }
         if (!jr_get(jl, "position"))
             return jr_fail(r, WISP_STATUS_INVALID_ARGUMENT, path, "a point light needs a \"position\"");
-        st = jr_vec(r, jl, path, "position", &l->position, NULL);
+        st = jr_vecd(r, jl, path, "position", d.position, NULL);
         if (!st)
-            st = jr_float(r, jl, path, "fade_distance", &l->fade_distance,
-                          (jr_range){0, JR_NUM_MAX, 0, 0, "metres; 0 means no fade"});
+            st = jr_double(r, jl, path, "fade_distance", &d.fade_distance, scene_key_fade_distance);
         if (!st)
-            st = jr_float(r, jl, path, "fade_power", &l->fade_power, (jr_range){0, 100, 1, 0, NULL});
+            st = jr_double(r, jl, path, "fade_power", &d.fade_power, scene_key_fade_power);
     }
     if (!st)
-        st = jr_color(r, jl, path, "color", &l->color);
+        st = rd_color(r, jl, path, "color", d.color);
+    scene_site site = {r->ctx, r, path};
+    if (!st)
+        st = scene_set_light(&site, "", &d, l);
     return st;
 }
 
@@ -334,25 +352,6 @@ static wisp_status read_lights(const json_reader *r, const cJSON *jls, wisp_scen
 /* ------------------------------------------------------------------------ */
 /* Solids                                                                    */
 /* ------------------------------------------------------------------------ */
-
-static void put3(double d[3], vec3 v)
-{
-    d[0] = v.x;
-    d[1] = v.y;
-    d[2] = v.z;
-}
-
-/* A colour key into a double[3] (jr_color reads floats, which the
- * builder's cast back to float keeps exactly). */
-static wisp_status rd_color(const json_reader *r, const cJSON *obj, const char *path, const char *key,
-                            double dst[3])
-{
-    vec3 c = v3_from_d(dst);
-    wisp_status st = jr_color(r, obj, path, key, &c);
-    if (!st)
-        put3(dst, c);
-    return st;
-}
 
 static wisp_status read_material(const json_reader *r, const cJSON *jm, const char *path, wisp_solid_desc *d)
 {

@@ -20,7 +20,9 @@
 #include "density.h"
 #include "grid.h"
 #include "model_lookup.h"
+#include "scene_build.h"
 #include "scene_generate.h"
+#include "scene_keys.h"
 #include "scene_json_volume.h"
 #include "scene_layer.h"
 #include "scene_transform.h"
@@ -420,7 +422,7 @@ static wisp_status read_optics(const json_reader *r, const cJSON *jo, const char
     if (!st)
         st = jr_color(r, jo, path, "emission", &o->emission);
     if (!st)
-        st = jr_float(r, jo, path, "extinction", &o->extinction, JR_NONNEG);
+        st = jr_float(r, jo, path, "extinction", &o->extinction, scene_key_extinction);
     if (st)
         return st;
     const cJSON *jp = jr_get(jo, "phase");
@@ -756,19 +758,31 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             return lib_fail(r, st, p);
     }
 
-    scene_optics_default(&sv->optics);
-    sv->self_shadow = 1;
-    sv->shadow = SHADOW_DENSITY;
+    /* the optics as the builder takes them (wisp_optics_desc), checked by
+     * its scene_set_optics */
+    scene_optics o;
+    scene_optics_default(&o);
     if (jr_get(jv, "optics")) {
         jr_path_key(p, path, "optics");
-        if ((st = read_optics(r, jr_get(jv, "optics"), p, &sv->optics)))
+        if ((st = read_optics(r, jr_get(jv, "optics"), p, &o)))
             return st;
     }
-    int sh = SHADOW_DENSITY;
-    if ((st = jr_bool(r, jv, path, "self_shadow", &sv->self_shadow)) ||
-        (st = jr_enum(r, jv, path, "shadow", shadows, COUNT(shadows), &sh)))
+    wisp_optics_desc od;
+    scene_build_optics_default(&od);
+    const vec3 *ov[3] = {&o.absorption, &o.scattering, &o.emission};
+    double *dv[3] = {od.absorption, od.scattering, od.emission};
+    for (int k = 0; k < 3; k++)
+        dv[k][0] = ov[k]->x, dv[k][1] = ov[k]->y, dv[k][2] = ov[k]->z;
+    od.extinction = o.extinction;
+    od.phase = phase_kind_index(o.phase.kind);
+    for (int i = 0; i < o.phase.kind->nparams; i++)
+        od.phase_params[i] = o.phase.p[i];
+    if ((st = jr_bool(r, jv, path, "self_shadow", &od.self_shadow)) ||
+        (st = jr_enum(r, jv, path, "shadow", shadows, COUNT(shadows), &od.shadow)))
         return st;
-    sv->shadow = (volume_shadow)sh;
+    scene_site site = {r->ctx, r, path};
+    if ((st = scene_set_optics(&site, &od, &sv->optics, &sv->self_shadow, &sv->shadow)))
+        return st;
 
     if ((st = volume_commit(sv->volume)))
         return lib_fail(r, st, path);

@@ -6,6 +6,16 @@
 
 const jr_range scene_key_exposure = {-VIEW_EXPOSURE_MAX, VIEW_EXPOSURE_MAX, 0, 0, "EV"};
 
+const jr_range scene_key_camera_fov = {0, 180, 1, 1,
+                                       "the horizontal angle in degrees, strictly between 0 and 180"};
+const jr_range scene_key_camera_width = {0, JR_NUM_MAX, 1, 0, "metres"};
+
+const jr_range scene_key_sun_angle = {0, 180, 0, 1, "the sun's angular diameter, degrees"};
+const jr_range scene_key_fade_distance = {0, JR_NUM_MAX, 0, 0, "metres; 0 means no fade"};
+const jr_range scene_key_fade_power = {0, 100, 1, 0, NULL};
+
+const jr_range scene_key_extinction = {0, INFINITY, 0, 0, NULL};
+
 const jr_range scene_key_step = {0, JR_NUM_MAX, 1, 0, "metres, or \"auto\""};
 const jr_range scene_key_table_res = {2, 1024, 0, 0, NULL};
 const jr_range scene_key_termination = {0, 1, 0, 1, "a transmittance; 0 never stops early"};

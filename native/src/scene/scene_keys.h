@@ -10,6 +10,15 @@
 
 /* "image" */
 extern const jr_range scene_key_exposure;
+/* "camera" */
+extern const jr_range scene_key_camera_fov;
+extern const jr_range scene_key_camera_width;
+/* "lights" */
+extern const jr_range scene_key_sun_angle;
+extern const jr_range scene_key_fade_distance;
+extern const jr_range scene_key_fade_power;
+/* a volume's "optics" (a phase parameter's range is its phase table row's) */
+extern const jr_range scene_key_extinction;
 /* "march"; the integer keys' ranges are whole numbers in [lo, hi] */
 extern const jr_range scene_key_step;          /* step and shadow_step; "auto" is 0 */
 extern const jr_range scene_key_table_res;
