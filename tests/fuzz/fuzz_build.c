@@ -2,10 +2,14 @@
  * by a program decoded from the fuzzer's bytes.
  *
  * Each record is an opcode byte and its operands: set the camera, the
- * lights (0 to 3), the background, the image or the integrator from raw
+ * lights (0 to 3), the background, the image, the integrator, the march
+ * settings, the sky (its texture, scale and sky light) or the view from raw
  * IEEE doubles, integers and edge values; add a volume (uniform or cloud,
  * with bounds and a density, under a name from the input or none) with
- * optics; commit; or try a setter again.  Then the scene is committed if it
+ * optics, or a solid; commit; or try a setter again.  The march settings'
+ * costs (the multiple-scattering grid, the shadow table) are kept small, so
+ * that a run stays fast; their ranges are the reader's, which fuzz_scene
+ * drives.  Then the scene is committed if it
  * is not yet, probed and rendered tiny (fuzz_render.h).  Contracts checked
  * (wisp.h, "Building a scene without a file"):
  *   - a failed call says why (a message on the context);
@@ -96,9 +100,17 @@ static void setters_fail(wisp_context *ctx, wisp_scene *s)
     wisp_light_desc light;
     wisp_light_desc_default(&light);
     double c[3] = {0.5, 0.5, 0.5};
+    wisp_solid_desc solid;
+    wisp_solid_desc_default(&solid);
+    wisp_gardner_desc sky;
+    wisp_gardner_desc_default(&sky);
     wisp_status st[] = {wisp_scene_set_camera(s, &cam), wisp_scene_set_lights(s, &light, 1),
                         wisp_scene_set_background(s, c, c), wisp_scene_set_image(s, 4, 4, 1),
-                        wisp_scene_set_integrator(s, WISP_INTEGRATOR_EXACT), wisp_scene_commit(s)};
+                        wisp_scene_set_integrator(s, WISP_INTEGRATOR_EXACT),
+                        wisp_scene_set_march(s, NULL), wisp_scene_add_solid(s, &solid),
+                        wisp_scene_set_sky(s, &sky), wisp_scene_set_sky_scale(s, 1),
+                        wisp_scene_set_sky_light(s, 0), wisp_scene_set_view(s, 0, 0),
+                        wisp_scene_commit(s)};
     for (size_t i = 0; i < sizeof st / sizeof st[0]; i++) {
         FUZZ_ASSERT(st[i] != WISP_STATUS_OK);
         FUZZ_ASSERT_MESSAGE(ctx, st[i]);
@@ -126,7 +138,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int committed = 0, volumes = 0;
     for (int op = 0; op < 32 && r.n; op++) {
         wisp_status st = WISP_STATUS_OK;
-        switch (rd_byte(&r) % 8) {
+        switch (rd_byte(&r) % 12) {
         case 0: {
             wisp_camera_desc cam;
             wisp_camera_desc_default(&cam);
@@ -205,6 +217,75 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             if (committed)
                 FUZZ_ASSERT(st != WISP_STATUS_OK);
             committed |= st == WISP_STATUS_OK;
+            break;
+        case 7: {
+            wisp_march_desc m;
+            wisp_march_desc_default(&m);
+            m.integrator = (wisp_integrator)(rd_byte(&r) % 4);
+            m.max_bounces = rd_int(&r);
+            m.multiple_scattering_res = rd_int(&r) % 9;
+            m.multiple_scattering_paths = rd_int(&r) % 5;
+            m.noise_target = rd_value(&r);
+            m.step = rd_value(&r);
+            m.shadow_step = rd_value(&r);
+            m.shadows = rd_byte(&r) % 4;
+            m.table_res = rd_int(&r) % 17;
+            m.termination = rd_value(&r);
+            m.jitter = rd_int(&r);
+            m.skip = rd_int(&r);
+            m.cache = rd_int(&r) % 17;
+            m.pov37.intervals = rd_int(&r) % 4;
+            m.pov37.samples = rd_int(&r) % 8;
+            m.pov37.aa_level = rd_int(&r);
+            m.pov37.aa_threshold = rd_value(&r);
+            m.pov37.multiple_scattering = rd_int(&r);
+            if (rd_byte(&r) == 255)
+                m.size = 1;
+            st = wisp_scene_set_march(s, rd_byte(&r) == 254 ? NULL : &m);
+            break;
+        }
+        case 8: {
+            wisp_solid_desc d;
+            wisp_solid_desc_default(&d);
+            d.type = rd_int(&r) % 6;
+            double *vs[] = {d.normal, d.center, d.min, d.max, d.base, d.cap, d.color, d.color1,
+                            d.color2};
+            for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++)
+                if (rd_byte(&r) & 1)
+                    rd_vec(&r, vs[i]);
+            d.offset = rd_value(&r);
+            d.radius = rd_value(&r);
+            d.checker = rd_int(&r);
+            d.checker_size = rd_value(&r);
+            d.ambient = rd_value(&r);
+            d.diffuse = rd_value(&r);
+            d.phong = rd_value(&r);
+            d.phong_size = rd_value(&r);
+            st = wisp_scene_add_solid(s, &d);
+            break;
+        }
+        case 9: {
+            wisp_gardner_desc g;
+            wisp_gardner_desc_default(&g);
+            g.seed = (uint32_t)rd_int(&r);
+            g.terms = rd_int(&r);
+            g.frequency = (float)rd_value(&r);
+            g.coverage = (float)rd_value(&r);
+            g.sharpness = (float)rd_value(&r);
+            for (int a = 0; a < 3; a++) {
+                g.sky[a] = (float)rd_value(&r);
+                g.cloud[a] = (float)rd_value(&r);
+            }
+            g.form = rd_int(&r);
+            unsigned k = rd_byte(&r) % 4;
+            st = k == 0 ? wisp_scene_set_sky(s, &g)
+                 : k == 1 ? wisp_scene_set_sky(s, NULL)
+                 : k == 2 ? wisp_scene_set_sky_scale(s, rd_value(&r))
+                          : wisp_scene_set_sky_light(s, rd_int(&r));
+            break;
+        }
+        case 10:
+            st = wisp_scene_set_view(s, rd_value(&r), rd_int(&r));
             break;
         default:
             if (committed)
