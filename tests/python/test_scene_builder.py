@@ -34,14 +34,16 @@ AMBIENT = [0.1, 0.1, 0.1]
 
 # Volume keys the builder calls cannot state, and why.
 UNREACHABLE = {
-    "shape.generate": "a generated macro shape: wisp_cloud_generate makes the primitives, but the "
-                      "reader also sets the cloud's base from the shape (scene_generate_set_base), "
-                      "which no public call does",
-    "no bounds": "a cloud's default bounds, grown from its primitives' extent and displacement, "
-                 "are the reader's; a builder caller gives bounds",
-    "cloud_layer": "a cloud layer's weather map and region (scene_layer.c) have no public call",
-    "vdb": "a grid from a .vdb with its own placement",
-    "emission_grid": "the fire's second grid has no builder call",
+    "shape.generate": "a generated macro shape: wisp_cloud_generate gives its primitives, but the "
+                      "reader also sets the cloud's seed, frequency, displacement and density from "
+                      "the billow size, its bounds from the primitives' extent and its base cut "
+                      "(scene_generate.c); a caller would retype that policy",
+    "no bounds": "a cloud's default bounds, grown from its primitives' extent by its displacement "
+                 "and 5%, are the reader's; a builder caller states bounds",
+    "cloud_layer": "a cloud layer's weather map PNG and region are read by scene_layer.c; "
+                   "wisp_volume_set_grid takes the map, the region's reading is not retyped here",
+    "vdb": "a grid of a .vdb with its own placement (not in these scenes)",
+    "emission_grid": "the fire's second grid: no public call sets a volume's emitter",
 }
 LEFT_OUT = {
     "cloud_altocumulus": "shape.generate", "cloud_cumulonimbus": "shape.generate",
