@@ -295,6 +295,25 @@ def test_every_new_setter_fails_after_commit(ctx):
         assert "the scene is committed" in _committed_error(fn)
 
 
+def test_background_keeps_the_sky(ctx):
+    """set_background after set_sky changes the colour below the horizon
+    and keeps the dome: the picture of set_sky after set_background."""
+    def scene(sky_first):
+        s = Scene.create(context=ctx)
+        s.set_camera((0, -4, 0.2), (0, 0, 1.5), fov=70)
+        calls = [lambda: s.set_sky(coverage=0.6), lambda: s.set_background([0.3, 0.2, 0.1], 0)]
+        for c in calls if sky_first else calls[::-1]:
+            c()
+        return s.commit()
+    a, b = wisp.render(scene(True), 16, 10), wisp.render(scene(False), 16, 10)
+    assert np.array_equal(a, b)
+    # the dome is there: the top rows are not the plain colour
+    assert float(np.abs(a[0] - np.array([0.3, 0.2, 0.1], np.float32)).max()) > 0.1
+    with pytest.raises(wisp.WispError) as e:
+        Scene.create(context=ctx).set_background([0, -1, 0], 0)
+    assert "wisp_scene_set_background: color[1]: -1 is negative; colours must be >= 0" in str(e.value)
+
+
 def test_set_march_replaces_every_setting(ctx):
     """set_march with no keys is the defaults: the same picture as a scene
     file without "march", though set_integrator asked for path before."""

@@ -819,7 +819,9 @@ WISP_API wisp_status wisp_scene_set_lights(wisp_scene *scene, const wisp_light_d
  * optics NULL means the defaults. */
 WISP_API wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name,
                                            wisp_volume *volume, const wisp_optics_desc *optics);
-/* A plain background colour and the ambient light (both >= 0). */
+/* The background colour (the sky dome's below the horizon when there is a
+ * sky: it leaves wisp_scene_set_sky's texture as it is) and the ambient
+ * light, each channel >= 0. */
 WISP_API wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
                                                const double ambient[3]);
 /* Image size (1..65536 each) and samples per pixel (1..65536). */

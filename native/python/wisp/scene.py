@@ -145,8 +145,10 @@ class Scene(Handle):
         volume._give_to(self)
 
     def set_background(self, color, ambient=(0.1, 0.1, 0.1)):
-        _lib.lib().wisp_scene_set_background(self, _lib.D3(*[float(x) for x in color]),
-                                             _lib.D3(*[float(x) for x in ambient]))
+        """The background colour (below the horizon when there is a sky;
+        the sky stays) and the ambient light: each a number (grey) or
+        [r, g, b], as a scene file writes them."""
+        _lib.lib().wisp_scene_set_background(self, _color(color), _color(ambient))
 
     def set_image(self, width, height, spp=1):
         _lib.lib().wisp_scene_set_image(self, int(width), int(height), int(spp))

@@ -17,7 +17,6 @@
 /* As the reader's limit: every camera ray marches each volume. */
 #define BUILD_VOLUMES_MAX 1024
 #define BUILD_LIGHTS_MAX 4096
-#define BUILD_NUM_MAX 1e30
 
 wisp_status scene_build_check(const wisp_scene *s, const char *call)
 {
@@ -28,16 +27,6 @@ wisp_status scene_build_check(const wisp_scene *s, const char *call)
                          "%s: the scene is committed (or was loaded) and cannot change", call);
     return WISP_STATUS_OK;
 }
-
-static int finite3(const double v[3])
-{
-    for (int a = 0; a < 3; a++)
-        if (!isfinite(v[a]) || fabs(v[a]) > BUILD_NUM_MAX)
-            return 0;
-    return 1;
-}
-
-static int colour_ok(const double v[3]) { return finite3(v) && v[0] >= 0 && v[1] >= 0 && v[2] >= 0; }
 
 static vec3 to_v3(const double v[3]) { return v3((float)v[0], (float)v[1], (float)v[2]); }
 
@@ -381,10 +370,12 @@ wisp_status scene_build_background(wisp_scene *s, const double color[3], const d
     wisp_status st = scene_build_check(s, call);
     if (st)
         return st;
-    if (!color || !ambient || !colour_ok(color) || !colour_ok(ambient))
-        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: color and ambient must be given, finite and >= 0", call);
-    s->background.type = BACKGROUND_COLOR;
+    if (!color || !ambient)
+        return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: %s is NULL", call,
+                         color ? "ambient" : "color");
+    scene_site site = scene_site_call(s->ctx, call);
+    if ((st = site_color(&site, "color", color)) || (st = site_color(&site, "ambient", ambient)))
+        return st;
     s->background.color = to_v3(color);
     s->ambient = to_v3(ambient);
     return WISP_STATUS_OK;
