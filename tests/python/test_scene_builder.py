@@ -2,8 +2,8 @@
 every POV-Ray cross-check scene, read as JSON by this test and rebuilt with
 Scene.create and its setters (never through the library's reader), renders
 bit for bit as the file wisp loads, with the exact and the path integrator,
-and, where it has solids, a sky or pov37 settings, exports the same POV-Ray
-text, df3 and sky image bytes.  The peer is the scene
+and, where it has solids or pov37 settings (and for one sky scene), exports
+the same POV-Ray text, df3 and sky image bytes.  The peer is the scene
 reader; the tolerance is 0, because both hand the renderer the same numbers.
 
 A volume key the builder cannot reach is named in UNREACHABLE with why; a
@@ -130,13 +130,16 @@ def build(doc, base_dir, ctx):
     return s.commit()
 
 
-def _exports_new_parts(doc):
-    """Whether the scene's POV-Ray export writes what the builder's solid,
-    sky and march calls state: solids, a sky, pov37 settings.  An export
-    takes about a second here (a sky's image map is 2048 x 1024), so the
-    other scenes are compared by their pictures alone."""
-    return bool(doc.get("solids") or isinstance(doc.get("background"), dict) or
-                "pov37" in doc.get("march", {}))
+def _exports_new_parts(doc, name):
+    """Whether the scene's POV-Ray export is compared: those with solids or
+    pov37 settings, what the builder's solid and march calls state, and
+    one sky scene, fig2_2_gardner_sky, for set_sky.  A sky's export writes
+    a 2048 x 1024 image map (about two seconds here), so the other sky
+    scenes are compared by their pictures alone."""
+    sky = isinstance(doc.get("background"), dict)
+    if sky:
+        return name == "fig2_2_gardner_sky"
+    return bool(doc.get("solids") or "pov37" in doc.get("march", {}))
 
 
 def _pov(scene, folder):
@@ -190,7 +193,7 @@ def test_builder_renders_as_the_file(path, ctx, tmp_path):
         if integ == "exact":
             # not a black frame matching trivially
             assert float(a.max()) > 0.05
-    if not _exports_new_parts(doc):
+    if not _exports_new_parts(doc, os.path.basename(path)[:-5]):
         return
     pa, pb = _pov(loaded, str(tmp_path / "a")), _pov(built, str(tmp_path / "b"))
     assert pa.keys() == pb.keys()
