@@ -34,10 +34,10 @@ AMBIENT = [0.1, 0.1, 0.1]
 
 # Volume keys the builder calls cannot state, and why.
 UNREACHABLE = {
-    "shape.generate": "a generated macro shape: wisp_cloud_generate gives its primitives, but the "
-                      "reader also sets the cloud's seed, frequency, displacement and density from "
-                      "the billow size, its bounds from the primitives' extent and its base cut "
-                      "(scene_generate.c); a caller would retype that policy",
+    "shape.generate": "a generated macro shape: wisp_cloud_generate gives its primitives, but "
+                      "its default bounds, grown from their extent by the displacement and 5%, "
+                      "and the base cut made from those bounds are the reader's "
+                      "(scene_generate.c); this test does not retype them",
     "no bounds": "a cloud's default bounds, grown from its primitives' extent by its displacement "
                  "and 5%, are the reader's; a builder caller states bounds",
     "cloud_layer": "a cloud layer's weather map PNG and region are read by scene_layer.c; "
