@@ -16,7 +16,7 @@ foreach(src ${WISP_NATIVE_TESTS})
 endforeach()
 
 # Further tiers register themselves from their folders' CMake files.
-foreach(tier abi cli examples python blender povray reliability fuzz slurm)
+foreach(tier abi cli examples python addon_core blender povray reliability fuzz slurm)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/CMakeLists.txt)
     add_subdirectory(${tier})
   endif()

@@ -11,13 +11,14 @@ script sees the new grid when its assignment returns."""
 
 import os
 import queue
-import tempfile
 import threading
 import time
 
 import bpy
 
-from . import binding, foreign, spec, vdb
+from . import binding, cache, compat, foreign, spec
+from .core import bake as core_bake
+from .core import names
 
 _lock = threading.Lock()
 _latest = {}       # object name -> newest generation requested
@@ -34,41 +35,20 @@ suspended = False  # True while Bake sequence steps through frames
 synchronous = None
 
 
-def cache_dir(scene):
-    s = getattr(scene, "wisp_settings", None)
-    d = bpy.path.abspath(s.cache_dir) if s is not None and s.cache_dir else ""
-    if not d:
-        if bpy.data.filepath:
-            d = bpy.path.abspath("//wisp_cache")
-        else:
-            d = os.path.join(bpy.app.tempdir or tempfile.gettempdir(), "wisp_cache")
-    try:
-        os.makedirs(d, exist_ok=True)
-    except OSError as e:
-        raise RuntimeError("the cache folder %s cannot be used: %s (set another in the "
-                           "wisp panel's cache folder)" % (d, e.strerror or e)) from None
-    return d
+cache_dir = cache.cache_dir
 
 
 def snapshot(ob, props, scene, res):
-    """Everything a bake needs, as plain Python values (thread-safe)."""
-    d = spec.volume_dict(ob, props)
-    mn, mx = d["bounds"]["min"], d["bounds"]["max"]
-    return {"volume": d, "dims": spec.dims_for(mn, mx, res), "bounds": (mn, mx),
-            "time": spec.wisp_time(props, scene)}
+    """Everything a bake needs, as plain Python values (thread-safe): the
+    core's bake job of ob's volume description."""
+    return core_bake.job(spec.volume_dict(ob, props), res, spec.wisp_time(props, scene))
 
 
 def bake_to_file(job, path, progress=None):
-    """Bakes job (from snapshot) and writes path; returns seconds taken.
-    Raises WispError / RuntimeError; runs in any thread."""
-    w = binding.require()
-    t0 = time.perf_counter()
-    with w.Context() as ctx:
-        vol = spec.make_volume(w, ctx, job["volume"])
-        a = w.bake(vol, job["dims"], t=job["time"], progress=progress)
-        vdb.write(path, a, job["bounds"])
-        vol.close()
-    return time.perf_counter() - t0
+    """Bakes job (from snapshot) and writes path placed for this Blender;
+    returns seconds taken.  Raises WispError / RuntimeError; runs in any
+    thread."""
+    return core_bake.bake_to_file(job, path, compat.vdb_voxel_offset(), progress)
 
 
 def _worker_loop():
@@ -135,7 +115,7 @@ def show(ob, path):
 
 
 def _prefix(ob):
-    return spec._safe_name(ob.name) + "_preview_"
+    return names.preview_prefix(ob.name)
 
 
 def _apply_results():

@@ -15,17 +15,13 @@ from bpy.props import EnumProperty, FloatProperty, IntProperty, PointerProperty,
 from bpy.types import PropertyGroup
 
 from . import bake, binding
+from .core import cloud_types as core
 
 INT32_MAX = 2 ** 31 - 1
 
 
 def _types():
-    if not binding.available():
-        return []
-    try:
-        return binding.wisp.cloud_types()
-    except (AttributeError, RuntimeError, OSError):
-        return []  # a library without the generator
+    return core.types()
 
 
 def _type_items(self, context):
@@ -53,41 +49,29 @@ class WISP_PG_cloud_gen(PropertyGroup):
 
 
 def generate(ob):
-    """Lays ob out as its wisp_gen type, seed and scale; returns an error
-    string or ""."""
+    """Lays ob out as its wisp_gen type, seed and scale (core.cloud_types);
+    returns an error string or ""."""
     g = ob.wisp_gen
-    w = binding.wisp
-    t = next((t for t in _types() if t.name == g.type), None)
-    if t is None:
+    lay = core.layout(g.type, g.seed, g.scale)
+    if lay is None:
         return "unknown cloud type %r" % g.type
-    size = tuple(v * g.scale for v in t.default_size)
-    prims = w.cloud_generate(t.name, seed=g.seed, size=size, center=(0.0, 0.0, 0.0))
-    params = w.cloud_type_params(t.name, seed=g.seed, size=size)
     p = ob.wisp
     bake.suspended = True
     try:
         p.shapes.clear()
-        lo, hi = [float("inf")] * 3, [float("-inf")] * 3
-        for q in prims:
+        for center, radii in lay["shapes"]:
             s = p.shapes.add()
             s.type = "ellipsoid"
-            s.center = q["center"]
-            s.radii = q["radii"]
-            for a in range(3):
-                lo[a] = min(lo[a], q["center"][a] - q["radii"][a])
-                hi[a] = max(hi[a], q["center"][a] + q["radii"][a])
-        lo[2] = max(lo[2], 0.0)  # the base plane: nothing below it
+            s.center = center
+            s.radii = radii
         grp = getattr(p, "params_cloud", None)
         if grp is not None:
-            for k, v in params.items():
+            for k, v in lay["params"].items():
                 setattr(grp, k, v)
-        # the scene reader's default bounds: grown by the displacement plus 5%
-        m = [params["displacement"] + 0.05 * (hi[a] - lo[a]) for a in range(3)]
-        p.bounds_min = tuple(lo[a] - m[a] for a in range(3))
-        p.bounds_max = tuple(hi[a] + m[a] for a in range(3))
-        if grp is not None:
-            grp.base = w.cloud_type_base(0.0, p.bounds_min, p.bounds_max)
-        g.generated = t.name
+        p.bounds_min, p.bounds_max = lay["bounds_min"], lay["bounds_max"]
+        if grp is not None:  # from the bounds as stored (single precision)
+            grp.base = core.base(tuple(p.bounds_min), tuple(p.bounds_max))
+        g.generated = g.type
     finally:
         bake.suspended = False
     return bake.request(ob) or ""

@@ -1,5 +1,6 @@
 """File > Export > wisp POV-Ray (.pov): the scene's wisp volumes, active
-camera and lights through the library's exporter (wisp_export_pov), one df3
+camera and lights, built into a library scene by the core's builder
+(core/build.py), through the library's exporter (wisp_export_pov), one df3
 per volume beside the .pov; for a frame range one .pov per frame and
 per-frame df3 names (<stem>_<volume>_<frame>.df3).  Optionally runs povray
 and loads the picture into an Image."""
@@ -13,6 +14,7 @@ from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper
 
 from . import binding, scene_dict
+from .core import build
 
 
 def export(context, filepath, res=0, animation=False, frame_start=None, frame_end=None):
@@ -38,8 +40,7 @@ def export(context, filepath, res=0, animation=False, frame_start=None, frame_en
             doc = scene_dict.scene_dict(sc, dg)
             path = stem + (".pov" if f is None else "_%04d.pov" % f)
             with w.Context() as ctx:
-                scene = w.Scene(doc, context=ctx, name="blender scene",
-                                base_dir=os.path.dirname(path))
+                scene = build.scene(w, ctx, doc)
                 w.export_pov(scene, path, res=res, time=scene_dict.scene_time(sc, dg),
                              frame=-1 if f is None else f)
             out.append(path)

@@ -28,7 +28,8 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, StringProperty
 from bpy.types import PropertyGroup
 
-from . import binding, compat, spec
+from . import binding, cache, compat, material, spec
+from .core import volumes
 
 
 class WISP_PG_grid(PropertyGroup):
@@ -126,77 +127,26 @@ def owns_file(vol, scene):
     path = os.path.realpath(bpy.path.abspath(vol.filepath))
     if vol.get("wisp_file") and os.path.realpath(vol["wisp_file"]) == path:
         return True
-    from . import bake
-    root = os.path.realpath(bake.cache_dir(scene))
+    root = os.path.realpath(cache.cache_dir(scene))
     return path.startswith(root + os.sep)
 
 
-def _grid_info(path, name):
-    grids = binding.require().vdb_grids(path)
-    for g in grids:
-        if g["name"] == name:
-            return g, grids
-    return None, grids
-
-
-def _axis_aligned(m):
-    return all(abs(m[r][c]) <= 1e-12 for r in range(3) for c in range(3) if r != c)
-
-
 def volume_dict(ob, scene):
-    """ob as a scene-format grid volume dict in world space, or None when
-    its grid has no active voxels this frame (a simulation's first frames).
-    Raises RuntimeError naming the object and its file when the file or
-    grid is missing."""
+    """ob as a grid volume description in world space reading its file of
+    this frame in place (core.volumes.grid_volume), or None when its grid
+    has no active voxels this frame."""
     p = ob.wisp_grid
-    path = frame_file(ob, scene)
-    if not os.path.isfile(path):
-        raise RuntimeError("%s: its file %s does not exist (frame %d)"
-                           % (ob.name, path, scene.frame_current))
-    g, grids = _grid_info(path, p.grid)
-    if g is None:
-        raise RuntimeError("%s: %s has no grid named '%s'; its grids: %s"
-                           % (ob.name, path, p.grid,
-                              ", ".join("'%s' (%s)" % (x["name"], x["value_type"]) for x in grids)))
-    if g["empty"]:
-        return None
-    h = g["voxel_size"]
-    m = ob.matrix_world
+    fluid = None
     if fluid_domain(ob) is not None:
-        # Mantaflow's cache is in the domain's scaled frame (metres from its
-        # lowest corner, the object's scale applied, not its rotation):
-        # cell i over [i, i + 1] h there, OpenVDB's box of voxel i is
-        # i h -+ h/2; back to object space by the scale
         p0 = [min(v[a] for v in ob.bound_box) for a in range(3)]
-        scl = [abs(x) if abs(x) > 1e-12 else 1.0 for x in m.to_scale()]
-        lo = [p0[a] + (g["world_min"][a] + 0.5 * h[a]) / scl[a] for a in range(3)]
-        hi = [p0[a] + (g["world_max"][a] + 0.5 * h[a]) / scl[a] for a in range(3)]
-    else:
-        k = -compat.vdb_voxel_offset()
-        lo = [g["world_min"][a] + k * h[a] for a in range(3)]
-        hi = [g["world_max"][a] + k * h[a] for a in range(3)]
-    d = {"name": spec._safe_name(ob.name), "model": "grid", "file": path, "grid": p.grid,
-         "params": {"density": p.density}, "optics": spec.optics_of(ob.wisp),
-         "self_shadow": True, "shadow": "density"}
-    if _axis_aligned(m):
-        loc, _rot, scl = m.decompose()
-        a = [loc[i] + scl[i] * lo[i] for i in range(3)]
-        b = [loc[i] + scl[i] * hi[i] for i in range(3)]
-        lo, hi = [min(a[i], b[i]) for i in range(3)], [max(a[i], b[i]) for i in range(3)]
-    else:
-        d["transform"] = {"matrix": [[float(m[r][c]) for c in range(4)] for r in range(4)]}
-    d["bounds"] = {"min": lo, "max": hi}
-    if p.emission_grid:
-        e, _ = _grid_info(path, p.emission_grid)
-        if e is None or not e["empty"]:  # a missing one: the library's message names it
-            eg = {"grid": p.emission_grid, "mode": p.emission_mode}
-            if p.emission_mode == "blackbody":
-                eg.update({"temperature": p.temperature, "intensity": p.intensity,
-                           "tint": list(p.tint)})
-            else:
-                eg.update({"color": list(p.emission_color), "strength": p.strength})
-            d["emission_grid"] = eg
-    return d
+        fluid = (p0, tuple(ob.matrix_world.to_scale()))
+    emission = volumes.emission_grid(p.emission_grid, p.emission_mode, p.temperature,
+                                     p.intensity, tuple(p.tint), tuple(p.emission_color),
+                                     p.strength)
+    return volumes.grid_volume(ob.name, frame_file(ob, scene), p.grid, p.density,
+                               spec.optics_of(ob.wisp), spec.matrix_rows(ob.matrix_world),
+                               compat.vdb_voxel_offset(), fluid, emission,
+                               scene.frame_current)
 
 
 def volume_dicts(scene):
@@ -217,7 +167,6 @@ def setup_material(ob):
     the emission grid as Temperature Attribute with the blackbody settings
     (or, in colour mode, an Attribute node into Emission Strength).  Makes
     a new material ("wisp <name>") rather than editing the user's."""
-    from . import material
     p = ob.wisp_grid
     name = "wisp " + ob.name
     mat = bpy.data.materials.get(name) or bpy.data.materials.new(name)

@@ -10,7 +10,8 @@ import time
 import bpy
 from bpy.props import IntProperty, StringProperty
 
-from . import bake, binding, foreign, material, scene_dict, spec
+from . import bake, binding, cache, foreign, material, scene_dict
+from .core import build, names
 
 _ERRORS = (RuntimeError, ValueError, OSError)
 
@@ -184,9 +185,9 @@ class WISP_OT_rebake(bpy.types.Operator):
 
 
 def sequence_paths(context, ob, start, end):
-    d = os.path.join(bake.cache_dir(context.scene), spec._safe_name(ob.name) + "_seq")
+    stem = names.safe_name(ob.name)
+    d = os.path.join(cache.cache_dir(context.scene), stem + "_seq")
     os.makedirs(d, exist_ok=True)
-    stem = spec._safe_name(ob.name)
     return [os.path.join(d, "%s_%04d.vdb" % (stem, f)) for f in range(start, end + 1)]
 
 
@@ -371,7 +372,7 @@ class WISP_OT_render_preview(bpy.types.Operator):
             doc = scene_dict.scene_dict(sc, dg, width, height, self.spp, sky_light=True)
             t0 = time.perf_counter()
             with w.Context() as ctx:
-                scene = w.Scene(doc, context=ctx, name="blender scene")
+                scene = build.scene(w, ctx, doc)
                 im = w.render_image(scene, time=scene_dict.scene_time(sc, dg))
                 rgba = _to_blender_pixels(im.array)
                 if self.filepath:

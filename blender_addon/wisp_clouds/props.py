@@ -20,19 +20,26 @@ INT32_MAX = 2 ** 31 - 1
 PANEL_MODELS = ("cloud", "gas", "uniform", "cloud_layer")
 
 
+# What an edit sets going, filled in by the package's register() (bake.request
+# for what changes the grid, material.setup for the optics), so that the
+# property groups import neither: the modules that act on an edit import
+# this one, never the other way round.
+on_grid_change = None
+on_optics_change = None
+
+
 def _changed(self, context):
-    from . import bake
     ob = self.id_data
-    if isinstance(ob, bpy.types.Object):
-        bake.request(ob)
+    if isinstance(ob, bpy.types.Object) and on_grid_change is not None:
+        on_grid_change(ob)
 
 
 def _optics_changed(self, context):
     """Optics do not change the grid, only the material."""
-    from . import material
     ob = self.id_data
-    if isinstance(ob, bpy.types.Object) and ob.type == "VOLUME" and ob.wisp.enabled:
-        material.setup(ob)
+    if isinstance(ob, bpy.types.Object) and ob.type == "VOLUME" and ob.wisp.enabled and \
+            on_optics_change is not None:
+        on_optics_change(ob)
 
 
 def _label(name):

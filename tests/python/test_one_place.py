@@ -1,7 +1,6 @@
 """Grid sizing and name cleaning are the library's (wisp_grid_dims_for_res,
 wisp_safe_name): the binding returns what the C functions compute, and the
-add-on's spec.py (bpy-free) returns the same, so no face retypes them."""
-import importlib.util
+add-on's bpy-free core returns the same, so no face retypes them."""
 import os
 import sys
 
@@ -33,28 +32,22 @@ def test_safe_name():
     assert wisp.safe_name("abcdef", 4) == "abcd"
 
 
-def _spec():
-    """blender_addon/wisp_clouds/spec.py with a stand-in for the bpy-bound
-    props module it imports (only its binding use is under test)."""
-    pkg = os.path.join(ROOT, "blender_addon", "wisp_clouds")
-    if "wisp_clouds" not in sys.modules:
-        spec = importlib.util.spec_from_file_location("wisp_clouds", os.path.join(pkg, "binding.py"),
-                                                      submodule_search_locations=[pkg])
-        m = importlib.util.module_from_spec(spec)
-        m.__path__ = [pkg]
-        sys.modules["wisp_clouds"] = m
-    import types
-    sys.modules.setdefault("wisp_clouds.props", types.ModuleType("wisp_clouds.props"))
-    from wisp_clouds import spec
-    return spec
+def _core():
+    """The add-on's bpy-free core (blender_addon/wisp_clouds/core/), which
+    a plain Python imports."""
+    addons = os.path.join(ROOT, "blender_addon")
+    if addons not in sys.path:
+        sys.path.append(addons)
+    from wisp_clouds.core import names, volumes
+    return names, volumes
 
 
 def test_addon_asks_the_library():
-    spec = _spec()
-    assert spec.dims_for((0, 0, 0), (2, 1, 0.5), 10) == wisp.grid_dims((0, 0, 0), (2, 1, 0.5), 10)
-    assert spec._safe_name("My Cloud.002") == "My_Cloud_002"
-    assert spec._safe_name("...") == "___"
-    assert spec._safe_name("") == "volume"
+    names, volumes = _core()
+    assert volumes.dims_for((0, 0, 0), (2, 1, 0.5), 10) == wisp.grid_dims((0, 0, 0), (2, 1, 0.5), 10)
+    assert names.safe_name("My Cloud.002") == "My_Cloud_002"
+    assert names.safe_name("...") == "___"
+    assert names.safe_name("") == "volume"
 
 
 def test_builder_scene_renders_as_its_scene_file():
@@ -91,12 +84,12 @@ def test_builder_scene_renders_as_its_scene_file():
 
 
 def test_addon_volume_without_a_scene():
-    spec = _spec()
+    _names, volumes = _core()
     d = {"name": "x", "model": "cloud", "params": {"seed": 5},
          "bounds": {"min": [-1, -1, -1], "max": [1, 1, 1], "shape": "box"},
          "shape": [{"type": "blob", "center": [0, 0, 0], "radius": 0.8, "strength": 1.0}],
          "optics": {}}
-    v = spec.make_volume(wisp, wisp.default_context(), d)
+    v = volumes.make_volume(wisp, wisp.default_context(), d)
     ref = wisp.Scene({"volumes": [{k: d[k] for k in ("name", "model", "params", "bounds", "shape")}]})
     a, b = wisp.bake(v, 12), wisp.bake(ref.volume(0), 12)
     assert a.max() > 0 and (a == b).all()

@@ -1,0 +1,105 @@
+"""A scene description (scene.description(): the scene format's keys as
+plain data) made a committed library scene through the library's scene
+builder (wisp.Scene.create and its setters), one call per part: camera,
+image, background and ambient, lights, the march settings, and each
+volume with its optics.  No scene JSON is written or parsed: each value
+goes to the builder call that checks it, and a bad one fails with the
+library's message naming the call and the field.
+
+What the builder of the loaded library cannot take is listed by
+missing(description): the Blender layer reports it rather than rendering
+something else silently."""
+
+from .. import binding
+from .volumes import make_volume
+
+_OPTICS = ("absorption", "scattering", "emission", "extinction", "phase")
+
+
+def _has(scene, name):
+    return callable(getattr(scene, name, None))
+
+
+def missing(d, wisp=None):
+    """The keys of description d this library's builder cannot take, as a
+    list of scene-format paths ([] when it takes them all)."""
+    w = wisp or binding.require()
+    s = w.Scene
+    out = []
+    march = dict(d.get("march", {}))
+    march.pop("integrator", None)
+    if march and not _has(s, "set_march"):
+        out += ["march.%s" % k for k in sorted(march)]
+    if d.get("sky_light") and not _has(s, "set_sky_light"):
+        out.append("sky_light")
+    for i, v in enumerate(d.get("volumes", ())):
+        if "emission_grid" in v and not _has(s, "add_volume_emission_grid"):
+            out.append("volumes[%d].emission_grid" % i)
+    return out
+
+
+def _grid_volume(w, ctx, v):
+    """A grid volume reading the .vdb file v["file"] in place: its grid
+    v["grid"] with the library's OpenVDB sampling, v's bounds, and v's
+    transform after the file's own placement (a .vdb whose transform
+    rotates), as the scene reader composes them."""
+    g = w.Grid.read_vdb(v["file"], v.get("grid", "density"), context=ctx)
+    try:
+        own = g.transform
+        m = own
+        if "transform" in v:
+            M = v["transform"]["matrix"]
+            m = [[sum(M[i][k] * own[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+        b = v["bounds"]
+        return w.Volume("grid", params=v.get("params"), bounds=(b["min"], b["max"]),
+                        bounds_shape=b.get("shape", "box"), grid=g, transform=m, context=ctx)
+    finally:
+        g.close()
+
+
+def volume(w, ctx, v):
+    """The committed library volume of volume description v."""
+    if v["model"] == "grid" and "file" in v:
+        return _grid_volume(w, ctx, v)
+    return make_volume(w, ctx, v)
+
+
+def scene(w, ctx, d):
+    """The committed wisp.Scene of description d (on context ctx); raises
+    RuntimeError naming what the library's builder cannot take
+    (missing()), WispError for a value it refuses."""
+    gaps = missing(d, w)
+    if gaps:
+        raise RuntimeError("this wisp library's scene builder cannot take %s"
+                           % ", ".join(gaps))
+    s = w.Scene.create(context=ctx)
+    c = d["camera"]
+    s.set_camera(c["position"], c["look_at"], c.get("up", (0.0, 0.0, 1.0)),
+                 fov=c.get("fov"), width=c.get("width"),
+                 orthographic=c.get("type") == "orthographic")
+    im = d["image"]
+    s.set_image(im["width"], im["height"], im.get("spp", 1))
+    s.set_background(d["background"], d["ambient"])
+    if "lights" in d:
+        s.set_lights(d["lights"])
+    march = dict(d.get("march", {}))
+    if "integrator" in march:
+        s.set_integrator(march.pop("integrator"))
+    if march:
+        s.set_march(**march)
+    if d.get("sky_light"):
+        s.set_sky_light(True)
+    for v in d["volumes"]:
+        vol = volume(w, ctx, v)
+        o = {k: v["optics"][k] for k in _OPTICS if k in v.get("optics", {})}
+        for k in ("self_shadow", "shadow"):
+            if k in v:
+                o[k] = v[k]
+        try:
+            s.add_volume(vol, v["name"], o)
+        except Exception:
+            vol.close()
+            raise
+        if "emission_grid" in v:
+            s.add_volume_emission_grid(v["name"], v["file"], v["emission_grid"])
+    return s.commit()

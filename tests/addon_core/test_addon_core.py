@@ -1,0 +1,296 @@
+"""The add-on's bpy-free core under a plain Python: its conversions from
+plain data, checked against their closed forms (the arithmetic is exact
+or one rounding, so the bounds are 1e-12 relative unless stated), and its
+builder-made scenes against the library's JSON reader as the peer: the
+same description rendered and exported through both gives the same bits."""
+import math
+import os
+import sys
+
+import wisp_clouds.core.bake as cbake  # noqa: E402
+from wisp_clouds.core import build, cloud_types, names, scene, volumes  # noqa: E402
+
+import pytest  # noqa: E402
+
+from wisp_clouds import binding  # noqa: E402
+
+w = binding.wisp
+TOL = 1e-12
+
+
+def close(a, b, tol=TOL):
+    a, b = list(a), list(b)
+    return len(a) == len(b) and all(abs(x - y) <= tol * max(1.0, abs(y)) for x, y in zip(a, b))
+
+
+def test_no_bpy():
+    assert "bpy" not in sys.modules and "mathutils" not in sys.modules
+    assert binding.available(), binding.error
+
+
+# ---- camera ------------------------------------------------------------
+
+CAM = dict(position=(0, -5, 1), look_at=(0, -4, 1), up=(0, 0, 1))
+
+
+def test_camera_fov_from_sensor_fit():
+    a = 2 * math.atan(0.5)  # tan(angle / 2) = 0.5
+    d = scene.camera(lens_type="PERSP", angle=a, ortho_scale=1, sensor_fit="HORIZONTAL",
+                     width=200, height=100, **CAM)
+    assert d["type"] == "perspective" and abs(d["fov"] - math.degrees(a)) <= TOL
+    assert abs(d["fov"] - 53.13010235415598) < 1e-9
+    # the height fitted: tan(fov/2) = tan(angle/2) x aspect = 0.5 x 2 = 1, fov 90
+    d = scene.camera(lens_type="PERSP", angle=a, ortho_scale=1, sensor_fit="VERTICAL",
+                     width=200, height=100, **CAM)
+    assert abs(d["fov"] - 90.0) <= 1e-12 * 90
+    # AUTO fits the longer side: the width of a landscape, the height of a portrait
+    land = scene.camera(lens_type="PERSP", angle=a, ortho_scale=1, sensor_fit="AUTO",
+                        width=200, height=100, **CAM)
+    port = scene.camera(lens_type="PERSP", angle=a, ortho_scale=1, sensor_fit="AUTO",
+                        width=100, height=200, **CAM)
+    assert abs(land["fov"] - math.degrees(a)) <= TOL
+    assert abs(port["fov"] - math.degrees(2 * math.atan(0.25))) <= 1e-12 * 30
+    assert d["position"] == [0.0, -5.0, 1.0] and d["look_at"] == [0.0, -4.0, 1.0]
+
+
+def test_camera_ortho_width():
+    kw = dict(lens_type="ORTHO", angle=1.0, ortho_scale=4.0, **CAM)
+    assert scene.camera(sensor_fit="HORIZONTAL", width=200, height=100, **kw)["width"] == 4.0
+    assert scene.camera(sensor_fit="VERTICAL", width=200, height=100, **kw)["width"] == 8.0
+    d = scene.camera(sensor_fit="AUTO", width=100, height=200, **kw)
+    assert d["type"] == "orthographic" and d["width"] == 2.0
+
+
+# ---- lights, world, view ------------------------------------------------
+
+def test_sun_four_pi_and_strength():
+    d = scene.sun((0, 0, -1), (1.0, 0.5, 0.25), 4 * math.pi, 0.1)
+    # strength 4 pi over Cycles' 1/(4 pi) phase normalisation: the colour itself
+    assert d["type"] == "directional" and close(d["color"], (1.0, 0.5, 0.25))
+    assert abs(d["angle"] - 0.1 * 180 / math.pi) <= TOL and d["direction"] == [0.0, 0.0, -1.0]
+    d = scene.sun((0, 0, -1), (1, 1, 1), 5.0, 0.0)
+    assert close(d["color"], [5.0 / (4 * math.pi)] * 3)
+
+
+def test_point_light():
+    d = scene.point((1, 2, 3), (1.0, 0.5, 0.0), 1000.0)
+    # P / (8 pi) / (4 pi): Cycles' P / (4 pi d^2) far away under POV-Ray's
+    # fade 2 / (1 + d^2)
+    k = 1000.0 / (32 * math.pi ** 2)
+    assert abs(k - 3.1662869888230554) < 1e-12
+    assert d["type"] == "point" and close(d["color"], (k, k / 2, 0.0))
+    assert d["position"] == [1.0, 2.0, 3.0]
+    assert d["fade_distance"] == 1.0 and d["fade_power"] == 2.0
+
+
+def test_world_and_view():
+    assert close(scene.world_color((0.2, 0.3, 0.5), 1.5), (0.3, 0.45, 0.75))
+    assert scene.world_color(None) == [0.05, 0.05, 0.05]
+    assert scene.view("Filmic", 0.5) == (0.5, "filmic")
+    assert scene.view("AgX", -1) == (-1.0, "filmic")
+    assert scene.view("Standard", 0) == (0.0, "standard")
+
+
+def test_image_size_with_percentage():
+    assert scene.image_size(1920, 1080, 50) == (960, 540)
+    assert scene.image_size(101, 33, 50) == (50, 16)  # Blender truncates
+    assert scene.image_size(3, 3, 10) == (1, 1)  # never below one pixel
+
+
+def test_march_from_the_preview_settings():
+    assert scene.march("single", 4) == ({"integrator": "exact"}, 4)
+    assert scene.march("multiple", 2) == ({"integrator": "exact", "multiple_scattering": True}, 2)
+    # wisp counts the single-scattering event as bounce 1, Cycles does not
+    assert scene.march("path", 4, samples=96, seed=7, bounces=20) == \
+        ({"integrator": "path", "max_bounces": 21, "seed": 7}, 96)
+    assert scene.cycles_bounces(20, 30) == 20 and scene.cycles_bounces(20, 8) == 8
+    assert scene.cycles_bounces() == 64
+
+
+def test_limitations():
+    assert scene.limitations([("sun", "SUN")], False, [("a", 0.0)]) == ""
+    s = scene.limitations([("bulb", "POINT"), ("spot", "SPOT")], True,
+                          [("a", 0.0), ("b", 1.0)])
+    assert "bulb approximates" in s and "spot ignored" in s and "node link" in s
+    assert "a's time 0 s" in s
+
+
+# ---- names, grid sizing, volumes ----------------------------------------
+
+def test_names():
+    assert names.safe_name("My Cloud.002") == "My_Cloud_002"
+    assert names.safe_name("") == "volume"
+    assert names.safe_name("a" * 100) == "a" * 60
+    assert names.preview_prefix("wisp Cloud") == "wisp_Cloud_preview_"
+
+
+def test_grid_sizing_is_the_library_s():
+    # floor(res x side / longest + 1/2), at least 1: 10 x 0.5 / 2 = 2.5 -> 3
+    assert volumes.dims_for((0, 0, 0), (2, 1, 0.5), 10) == (10, 5, 3)
+    assert volumes.dims_for((0, 0, 0), (2, 1, 0.5), 0) == (1, 1, 1)
+    assert volumes.dims_for((0, 0, 0), (2, 1, 0.5), 10) == w.grid_dims((0, 0, 0), (2, 1, 0.5), 10)
+
+
+def _shape(t, **kw):
+    f = {"type": t, "center": (0, 0, 0), "radius": 1.0, "radii": (1, 1, 1), "strength": 1.0,
+         "rounding": 0.0}
+    f.update(kw)
+    return f
+
+
+def test_shapes_from_the_primitive_table():
+    s = volumes.shapes([_shape("box", center=(1, 2, 3), radii=(0.5, 1, 2), rounding=0.1),
+                        _shape("blob", radius=0.7, strength=2.0), _shape("nosuchkind")],
+                       [((1, 0, 0), (2, 2, 2), 0.5), ((0, 1, 0), (1, 2, 3), 1.0)])
+    assert s[0] == {"type": "box", "min": [0.5, 1.0, 1.0], "max": [1.5, 3.0, 5.0], "rounding": 0.1}
+    assert s[1] == {"type": "blob", "center": [0.0, 0.0, 0.0], "radius": 0.7, "strength": 2.0}
+    assert s[2] == {"type": "blob", "center": [1.0, 0.0, 0.0], "radius": 1.0, "strength": 1.0}
+    assert s[3] == {"type": "ellipsoid", "center": [0.0, 1.0, 0.0], "radii": [1.0, 2.0, 3.0]}
+    assert len(s) == 4  # the unknown kind is dropped
+
+
+def test_optics():
+    o = volumes.optics(0.05, (1.0, 0.5, 0.25), 2.0, (1, 1, 1), 0.0, "hg", {"g": 0.3})
+    assert o == {"absorption": 0.05, "scattering": [2.0, 1.0, 0.5],
+                 "phase": {"type": "hg", "g": 0.3}}
+    o = volumes.optics(0.0, (1, 1, 1), 1.0, (1.0, 0.5, 0.0), 3.0, "isotropic", {})
+    assert o["emission"] == [3.0, 1.5, 0.0]
+
+
+def _m(scale=(1, 1, 1), loc=(0, 0, 0)):
+    return [[scale[0], 0, 0, loc[0]], [0, scale[1], 0, loc[1]], [0, 0, scale[2], loc[2]],
+            [0, 0, 0, 1]]
+
+
+def test_world_placement():
+    sh = [{"type": "blob", "center": [1.0, 0.0, 0.0], "radius": 1.0, "strength": 1.0},
+          {"type": "ellipsoid", "center": [0.0, 0.0, 0.0], "radii": [1.0, 1.0, 1.0]}]
+    d = volumes.volume("My Cloud", "cloud", {"seed": 3}, (-1, -1, -1), (1, 1, 1), "box", sh, {},
+                       _m((2, 2, 2), (1, 2, 3)))
+    assert d["name"] == "My_Cloud" and "transform" not in d
+    assert d["bounds"] == {"min": [-1.0, 0.0, 1.0], "max": [3.0, 4.0, 5.0], "shape": "box"}
+    assert d["shape"][0]["center"] == [3.0, 2.0, 3.0] and d["shape"][0]["radius"] == 2.0
+    # non-uniform scale: radii by their axis, a radius by the mean scale
+    d = volumes.volume("c", "cloud", {}, (-1, -1, -1), (1, 1, 1), "box", sh, {}, _m((1, 2, 3)))
+    assert d["shape"][1]["radii"] == [1.0, 2.0, 3.0] and d["shape"][0]["radius"] == 2.0
+    # a mirror in x: x flips, nothing else (bounds reordered)
+    d = volumes.volume("c", "cloud", {}, (0, 0, 0), (1, 2, 3), "box", sh, {}, _m((-1, 1, 1)))
+    assert d["bounds"]["min"] == [-1.0, 0.0, 0.0] and d["bounds"]["max"] == [0.0, 2.0, 3.0]
+    assert d["shape"][0]["center"] == [-1.0, 0.0, 0.0]
+    # a rotation is carried as the transform, the description stays local
+    c, s = math.cos(0.3), math.sin(0.3)
+    rot = [[c, -s, 0, 1], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
+    d = volumes.volume("c", "cloud", {}, (-1, -1, -1), (1, 1, 1), "box", sh, {}, rot)
+    assert d["transform"] == {"matrix": rot} and d["bounds"]["min"] == [-1.0, -1.0, -1.0]
+    # local space: no placement at all
+    d = volumes.volume("c", "cloud", {}, (-1, -1, -1), (1, 1, 1), "sphere", sh, {}, None)
+    assert d["bounds"]["shape"] == "sphere" and d["shape"] == sh
+
+
+def test_wisp_time():
+    assert volumes.wisp_time(0.5) == 0.5
+    assert volumes.wisp_time(0.5, True, 48, 24.0) == 2.5
+
+
+def test_cloud_type_layout():
+    t = cloud_types.types()[0]
+    lay = cloud_types.layout(t.name, 3, 0.01)
+    p = lay["params"]
+    lo = [min(c[a] - r[a] for c, r in lay["shapes"]) for a in range(3)]
+    hi = [max(c[a] + r[a] for c, r in lay["shapes"]) for a in range(3)]
+    lo[2] = max(lo[2], 0.0)
+    for a in range(3):  # the reader's rule: grown by the displacement plus 5 %
+        m = p["displacement"] + 0.05 * (hi[a] - lo[a])
+        assert abs(lay["bounds_min"][a] - (lo[a] - m)) <= TOL
+        assert abs(lay["bounds_max"][a] - (hi[a] + m)) <= TOL
+    assert len(lay["shapes"]) == len(w.cloud_generate(t.name, seed=3, size=tuple(
+        v * 0.01 for v in t.default_size), center=(0, 0, 0)))
+    assert cloud_types.layout("nosuchtype", 1, 1) is None
+
+
+# ---- the builder against the JSON reader ---------------------------------
+
+def _description(sky_light=False, mode="single", rotated=False):
+    vol = volumes.volume(
+        "cloud.1", "cloud", {"seed": 5.0}, (-1.2, -1, -0.8), (1.2, 1, 1), "box",
+        volumes.shapes([_shape("blob", center=(0, 0, 0.1), radius=0.8),
+                        _shape("ellipsoid", center=(0.3, 0, -0.2), radii=(0.9, 0.6, 0.4))]),
+        volumes.optics(0.05, (1, 0.9, 0.8), 1.5, (1, 1, 1), 0.0, "hg", {"g": 0.3}),
+        [[0.96, -0.28, 0, 0.1], [0.28, 0.96, 0, 0], [0, 0, 1, 0.2], [0, 0, 0, 1]] if rotated
+        else _m((1.5, 1.5, 1.5), (0.1, 0.0, 0.2)))
+    cam = scene.camera((0, -7, 1), (0, -6, 0.9), (0, 0, 1), "PERSP", 0.69, 1, "AUTO", 24, 16)
+    lights = [scene.sun((0.3, 0.4, -0.8), (1, 1, 1), 5.0, 0.05),
+              scene.point((2, -3, 2), (1, 0.8, 0.6), 500.0)]
+    return scene.description(cam, (24, 16), 1, scene.world_color((0.2, 0.3, 0.5), 1.0), [vol],
+                             lights, sky_light, scene.march(mode, 1) if sky_light else None,
+                             scene.view("Standard", 0.0) if sky_light else None)
+
+
+def _pair(d):
+    built = build.scene(w, w.default_context(), d)
+    parsed = w.Scene(d)
+    return built, parsed
+
+
+@pytest.mark.parametrize("rotated", [False, True])
+def test_built_scene_renders_as_parsed(rotated):
+    d = _description(rotated=rotated)
+    built, parsed = _pair(d)
+    a, b = w.render(parsed), w.render(built)
+    assert a.shape == (16, 24, 3) and a.max() > 0.3 and (a - 0.2).std() > 0.01
+    assert (a == b).all(), "largest difference %g" % abs(a - b).max()
+
+
+def _gaps(d):
+    return build.missing(d, w)
+
+
+@pytest.mark.parametrize("mode", ["single", "multiple", "path"])
+def test_built_preview_renders_as_parsed(mode):
+    d = _description(sky_light=True, mode=mode)
+    if _gaps(d):
+        with pytest.raises(RuntimeError, match="cannot take"):
+            build.scene(w, w.default_context(), d)
+        pytest.skip("this library's builder cannot take %s" % _gaps(d))
+    built, parsed = _pair(d)
+    a, b = w.render(parsed), w.render(built)
+    assert a.max() > 0.1 and (a == b).all(), "largest difference %g" % abs(a - b).max()
+
+
+def test_built_scene_exports_as_parsed(tmp_path):
+    d = _description()
+    built, parsed = _pair(d)
+    os.makedirs(tmp_path / "a")
+    os.makedirs(tmp_path / "b")
+    w.export_pov(parsed, str(tmp_path / "a" / "s.pov"), res=12)
+    w.export_pov(built, str(tmp_path / "b" / "s.pov"), res=12)
+    fa = sorted(os.listdir(tmp_path / "a"))
+    assert fa == sorted(os.listdir(tmp_path / "b")) and "s.pov" in fa and len(fa) >= 2
+    for f in fa:
+        assert open(tmp_path / "a" / f, "rb").read() == open(tmp_path / "b" / f, "rb").read(), f
+
+
+def test_bad_value_is_the_library_s_message():
+    d = _description()
+    d["camera"]["fov"] = 200.0
+    with pytest.raises(w.WispError, match="fov"):
+        build.scene(w, w.default_context(), d)
+
+
+def test_bake_to_file(tmp_path):
+    if not (w.has_openvdb()):
+        pytest.skip("libwisp built without OpenVDB")
+    d = _description()["volumes"][0]
+    local = volumes.volume("c", d["model"], d["params"], d["bounds"]["min"], d["bounds"]["max"],
+                           "box", d["shape"], {}, None)
+    j = cbake.job(local, 16, 0.0)
+    assert j["dims"] == volumes.dims_for(local["bounds"]["min"], local["bounds"]["max"], 16)
+    path = str(tmp_path / "c.vdb")
+    cbake.bake_to_file(j, path, offset=0.0)
+    g = w.Grid.read_vdb(path)
+    ref = w.bake(w.Scene({"volumes": [dict(local, optics={})]}).volume(0), j["dims"])
+    got = g.array
+    # the .vdb keeps the active voxels (the grid's box over them): compare there
+    nz, ny, nx = got.shape
+    assert ref.max() > 0.1 and got.max() == ref.max()
+    assert got.sum() == pytest.approx(ref.sum(), rel=1e-6)

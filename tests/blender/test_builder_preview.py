@@ -1,0 +1,92 @@
+"""Render preview and the POV-Ray export build their library scene through
+the scene builder (the add-on's core/build.py), no scene JSON: the peer is
+what the add-on did before, the same scene description read by the
+library's JSON reader (wisp.Scene(description)).  Same bits: the preview's
+pixels (every light mode this library's builder takes; the others are
+named) and every exported file are identical, tolerance 0."""
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+import wisp_blender_test as T  # noqa: E402
+
+T.setup()
+from wisp_clouds import binding, scene_dict  # noqa: E402
+from wisp_clouds.core import build  # noqa: E402
+
+w = binding.wisp
+T.check(bpy.ops.wisp.add_cloud() == {"FINISHED"}, "add a cloud")
+ob = bpy.context.active_object
+ob.wisp.preview_res = 16
+ob.wisp.final_res = 16
+ob.scale = (1.2, 1.2, 1.2)
+cam, sun = T.add_camera_and_sun()
+pt = bpy.data.objects.new("bulb", bpy.data.lights.new("bulb", "POINT"))
+pt.location = (2.0, -4.0, 3.0)
+pt.data.energy = 300.0
+bpy.context.scene.collection.objects.link(pt)
+sc = bpy.context.scene
+sc.render.resolution_x, sc.render.resolution_y, sc.render.resolution_percentage = 32, 20, 100
+st = sc.wisp_settings
+st.preview_samples, st.preview_seed = 4, 3
+sc.cycles.volume_bounces = sc.cycles.max_bounces = 4
+
+
+def reader_pixels(doc, dg):
+    """The preview as the add-on rendered it before: the description
+    through the JSON reader, in Blender's pixel order."""
+    with w.Context() as ctx:
+        s = w.Scene(doc, context=ctx, name="blender scene")
+        a = w.render(s, time=scene_dict.scene_time(sc, dg)).copy()
+    out = np.ones(a.shape[:2] + (4,), np.float32)
+    out[:, :, :3] = a[::-1]
+    return out.ravel()
+
+
+ran = []
+for mode in ("single", "multiple", "path"):
+    st.preview_light = mode
+    dg = bpy.context.evaluated_depsgraph_get()
+    doc = scene_dict.scene_dict(sc, dg, 32, 20, 1, sky_light=True)
+    gaps = build.missing(doc, w)
+    if gaps:
+        try:  # an ERROR report raises in background mode
+            r = bpy.ops.wisp.render_preview(percentage=100)
+        except RuntimeError as e:
+            r = {"CANCELLED"} if "cannot take" in str(e) else str(e)
+        T.check(r == {"CANCELLED"}, "%s: the preview refuses what the builder cannot take "
+                "(%s) rather than render another scene" % (mode, ", ".join(gaps)))
+        print("SKIP %s: this library's builder cannot take %s" % (mode, ", ".join(gaps)))
+        continue
+    T.check(bpy.ops.wisp.render_preview(percentage=100) == {"FINISHED"}, "Render preview, %s"
+            % mode)
+    px = np.empty(32 * 20 * 4, np.float32)
+    bpy.data.images["wisp preview"].pixels.foreach_get(px)
+    want = reader_pixels(doc, dg)
+    T.check(want.reshape(20, 32, 4)[:, :, :3].std() > 0.01, "%s: the reader's picture shows "
+            "the cloud (std %.3f)" % (mode, want.reshape(20, 32, 4)[:, :, :3].std()))
+    T.check((px == want).all(), "%s: the builder's preview is the reader's, bit for bit "
+            "(largest difference %g)" % (mode, np.abs(px - want).max()))
+    ran.append(mode)
+T.check("single" in ran, "the thesis's single scattering is compared: %s" % ran)
+
+# The export: every file the builder's scene writes is the reader's.
+dg = bpy.context.evaluated_depsgraph_get()
+doc = scene_dict.scene_dict(sc, dg)
+a, b = os.path.join(T.TMP, "reader"), os.path.join(T.TMP, "builder")
+os.makedirs(a)
+os.makedirs(b)
+with w.Context() as ctx:
+    w.export_pov(w.Scene(doc, context=ctx, name="blender scene", base_dir=a),
+                 os.path.join(a, "s.pov"), res=16, time=scene_dict.scene_time(sc, dg))
+T.check(bpy.ops.wisp.export_pov(filepath=os.path.join(b, "s.pov"), resolution=16) == {"FINISHED"},
+        "export through the builder")
+fa, fb = sorted(os.listdir(a)), sorted(os.listdir(b))
+T.check(fa == fb and len(fa) == 2, "the same files: %s" % fb)
+for f in fa:
+    T.check(open(os.path.join(a, f), "rb").read() == open(os.path.join(b, f), "rb").read(),
+            "%s: identical bytes" % f)
+T.done()
