@@ -1,27 +1,12 @@
 """A Principled Volume material from the wisp optics, so that Cycles and
-EEVEE render the baked "density" grid.
-
-Cycles' Principled Volume, per unit of its density D (the grid value times
-the Density input k): sigma_s = D C and sigma_t = D (C + (1 - C)(1 - sqrt(Ca)))
-(C colour, Ca absorption colour; Cycles svm_node_principled_volume).  wisp's
-optics are sigma_s = d S and sigma_t = d (A + S) per channel, so with
-k = max over channels of (A + S): C = S / k and sqrt(Ca) = 1 - A / (k - S).
-Emission in wisp is d E: the density attribute times |E| drives Emission
-Strength.
-
-Cycles' volumes scatter with one Henyey-Greenstein lobe (Anisotropy g).
-Every wisp phase maps to the HG lobe of the same mean cosine <alpha> (for
-hg that is its g exactly; dual_hg, hg_draine and POV-Ray's Mie and
-Rayleigh shapes lose their shape but keep <alpha>, the moment that sets
-how far light diffuses through a thick cloud: the similarity relation
-sigma_s (1 - g) of transport theory).  <alpha> comes from the library's own
-k(alpha) by quadrature (wisp.phase_mean_cosine), not from retyped fits."""
-
-import functools
+EEVEE render the baked "density" grid: the numbers are the core's
+(core/material.py, which says how wisp's optics map onto Cycles'), the
+nodes are made here."""
 
 import bpy
 
-from . import binding, props
+from . import props
+from .core import material as core
 
 _NODE = "wisp Principled Volume"
 
@@ -29,36 +14,15 @@ _NODE = "wisp Principled Volume"
 def coefficients(p):
     """(k, colour, absorption colour, emission strength, emission colour,
     anisotropy) for Object.wisp p."""
-    S = [c * p.scattering for c in p.scattering_color]
-    A = p.absorption
-    k = max(A + s for s in S)
-    if k <= 0:
-        return 0.0, (1.0, 1.0, 1.0), (1.0, 1.0, 1.0), 0.0, (0.0, 0.0, 0.0), 0.0
-    C = tuple(s / k for s in S)
-    Ca = []
-    for s in S:
-        room = k - s
-        root = 1.0 - (A / room if room > 1e-12 else 0.0)
-        Ca.append(max(0.0, min(1.0, root)) ** 2)
-    E = [c * p.emission for c in p.emission_color]
-    e = max(E)
-    ecol = tuple(x / e for x in E) if e > 0 else (0.0, 0.0, 0.0)
-    return k, C, tuple(Ca), e, ecol, anisotropy(p)
-
-
-@functools.lru_cache(maxsize=256)
-def _mean_cosine(phase, params):
-    return binding.wisp.phase_mean_cosine(phase, dict(params))
+    k, C, Ca, e, ecol = core.principled(p.absorption, tuple(p.scattering_color), p.scattering,
+                                        tuple(p.emission_color), p.emission)
+    return k, C, Ca, e, ecol, anisotropy(p)
 
 
 def anisotropy(p):
     """Cycles' Anisotropy for Object.wisp p: its phase's mean cosine
     (0 without the library)."""
-    if not binding.available():
-        return 0.0
-    params = tuple(sorted(props.phase_params(p).items()))
-    # quadrature leaves ~1e-16 where the mean cosine is 0 by symmetry
-    return max(-1.0, min(1.0, round(_mean_cosine(p.phase, params), 9) + 0.0))
+    return core.anisotropy(p.phase, props.phase_params(p))
 
 
 def setup(ob):

@@ -8,7 +8,7 @@ import os
 import sys
 
 import wisp_clouds.core.bake as cbake  # noqa: E402
-from wisp_clouds.core import build, cloud_types, names, scene, volumes  # noqa: E402
+from wisp_clouds.core import build, cloud_types, material, names, scene, volumes  # noqa: E402
 
 import pytest  # noqa: E402
 
@@ -206,6 +206,22 @@ def test_cloud_type_layout():
     assert len(lay["shapes"]) == len(w.cloud_generate(t.name, seed=3, size=tuple(
         v * 0.01 for v in t.default_size), center=(0, 0, 0)))
     assert cloud_types.layout("nosuchtype", 1, 1) is None
+
+
+def test_principled_volume_from_the_optics():
+    A, col, scale = 0.1, (1.0, 0.5, 0.25), 2.0
+    k, C, Ca, e, ecol = material.principled(A, col, scale, (1.0, 0.5, 0.0), 4.0)
+    S = [c * scale for c in col]
+    assert abs(k - 2.1) <= TOL and close(C, [s / 2.1 for s in S])
+    assert close(Ca, (0.0, (10 / 11) ** 2, (15 / 16) ** 2))
+    # Cycles' sigma_t per unit density, C + (1 - C)(1 - sqrt(Ca)), is wisp's (A + S) / k
+    for c, ca, s in zip(C, Ca, S):
+        assert abs(c + (1 - c) * (1 - math.sqrt(ca)) - (A + s) / k) <= TOL
+    assert e == 4.0 and ecol == (1.0, 0.5, 0.0)
+    assert material.principled(0.0, (0, 0, 0), 1.0, (1, 1, 1), 0.0)[0] == 0.0
+    # the library's quadrature of k(alpha): 5e-9 off HG's g measured, bound 1e-7
+    assert abs(material.anisotropy("hg", {"g": 0.3}) - 0.3) <= 1e-7
+    assert material.anisotropy("isotropic", {}) == 0.0
 
 
 # ---- the builder against the JSON reader ---------------------------------

@@ -15,5 +15,6 @@ and is tested under a plain Python.
     vdb        writing a baked array as a .vdb
     bake       baking a volume description into a .vdb file
     cloud_types  a generated cloud's layout (shapes, bounds, parameters)
+    material   the optics as Cycles' Principled Volume inputs
 
 The library binding is the package's binding module (bpy-free too)."""
