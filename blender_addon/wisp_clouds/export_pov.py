@@ -17,8 +17,11 @@ from . import binding, scene_dict
 from .core import build
 
 
-def export(context, filepath, res=0, animation=False, frame_start=None, frame_end=None):
-    """Writes the .pov file(s); returns the list of .pov paths."""
+def export(context, filepath, res=0, animation=False, frame_start=None, frame_end=None,
+           notes=None):
+    """Writes the .pov file(s); returns the list of .pov paths.  notes, a
+    list, gets what the library's scene builder could not take (then the
+    scene reader read that frame's description: core.build.library_scene)."""
     w = binding.require()
     sc = context.scene
     obs = scene_dict.wisp_objects(sc)
@@ -40,7 +43,9 @@ def export(context, filepath, res=0, animation=False, frame_start=None, frame_en
             doc = scene_dict.scene_dict(sc, dg)
             path = stem + (".pov" if f is None else "_%04d.pov" % f)
             with w.Context() as ctx:
-                scene = build.scene(w, ctx, doc)
+                scene, note = build.library_scene(w, ctx, doc)
+                if note and notes is not None and note not in notes:
+                    notes.append(note)
                 w.export_pov(scene, path, res=res, time=scene_dict.scene_time(sc, dg),
                              frame=-1 if f is None else f)
             out.append(path)
@@ -100,7 +105,8 @@ class WISP_OT_export_pov(bpy.types.Operator, ExportHelper):
         errors = (RuntimeError, ValueError, OSError, subprocess.SubprocessError,
                   binding.wisp.WispError)
         try:
-            paths = export(context, self.filepath, self.resolution, self.animation)
+            built = []
+            paths = export(context, self.filepath, self.resolution, self.animation, notes=built)
             msg = "wisp: wrote %s" % (paths[0] if len(paths) == 1 else "%d .pov files"
                                       % len(paths))
             if self.run_povray:
@@ -108,7 +114,8 @@ class WISP_OT_export_pov(bpy.types.Operator, ExportHelper):
                 load_image(run_povray(paths[0], wd, ht))
                 msg += " and rendered it with POV-Ray"
             self.report({"INFO"}, msg)
-            note = scene_dict.limitations(context.scene, context.evaluated_depsgraph_get())
+            lim = scene_dict.limitations(context.scene, context.evaluated_depsgraph_get())
+            note = "; ".join(n for n in [lim] + built if n)
             if note:
                 self.report({"WARNING"}, "wisp: " + note)
             return {"FINISHED"}

@@ -372,7 +372,7 @@ class WISP_OT_render_preview(bpy.types.Operator):
             doc = scene_dict.scene_dict(sc, dg, width, height, self.spp, sky_light=True)
             t0 = time.perf_counter()
             with w.Context() as ctx:
-                scene = build.scene(w, ctx, doc)
+                scene, built_note = build.library_scene(w, ctx, doc)
                 im = w.render_image(scene, time=scene_dict.scene_time(sc, dg))
                 rgba = _to_blender_pixels(im.array)
                 if self.filepath:
@@ -391,7 +391,7 @@ class WISP_OT_render_preview(bpy.types.Operator):
             self.report({"INFO"}, "wisp: rendered %dx%d (%s) in %.2f s"
                         % (width, height, sc.wisp_settings.preview_light,
                            time.perf_counter() - t0))
-            note = scene_dict.limitations(sc, dg)
+            note = "; ".join(n for n in (scene_dict.limitations(sc, dg), built_note) if n)
             if note:
                 self.report({"WARNING"}, "wisp: " + note)
             return {"FINISHED"}

@@ -238,7 +238,8 @@ def _description(sky_light=False, mode="single", rotated=False):
     lights = [scene.sun((0.3, 0.4, -0.8), (1, 1, 1), 5.0, 0.05),
               scene.point((2, -3, 2), (1, 0.8, 0.6), 500.0)]
     return scene.description(cam, (24, 16), 1, scene.world_color((0.2, 0.3, 0.5), 1.0), [vol],
-                             lights, sky_light, scene.march(mode, 1) if sky_light else None,
+                             lights, sky_light,
+                             scene.march(mode, 1, samples=4, bounces=3) if sky_light else None,
                              scene.view("Standard", 0.0) if sky_light else None)
 
 
@@ -257,17 +258,12 @@ def test_built_scene_renders_as_parsed(rotated):
     assert (a == b).all(), "largest difference %g" % abs(a - b).max()
 
 
-def _gaps(d):
-    return build.missing(d, w)
-
-
 @pytest.mark.parametrize("mode", ["single", "multiple", "path"])
 def test_built_preview_renders_as_parsed(mode):
     d = _description(sky_light=True, mode=mode)
-    if _gaps(d):
-        with pytest.raises(RuntimeError, match="cannot take"):
-            build.scene(w, w.default_context(), d)
-        pytest.skip("this library's builder cannot take %s" % _gaps(d))
+    if mode == "multiple":  # a coarse light grid keeps it fast (the add-on's true is res 40)
+        d["march"]["multiple_scattering"] = {"res": 8, "paths": 4}
+    assert build.missing(d, w) == []
     built, parsed = _pair(d)
     a, b = w.render(parsed), w.render(built)
     assert a.max() > 0.1 and (a == b).all(), "largest difference %g" % abs(a - b).max()
@@ -284,6 +280,15 @@ def test_built_scene_exports_as_parsed(tmp_path):
     assert fa == sorted(os.listdir(tmp_path / "b")) and "s.pov" in fa and len(fa) >= 2
     for f in fa:
         assert open(tmp_path / "a" / f, "rb").read() == open(tmp_path / "b" / f, "rb").read(), f
+
+
+def test_emission_grid_is_the_one_gap():
+    d = _description()
+    assert build.missing(d, w) == []
+    d["volumes"][0]["emission_grid"] = {"grid": "flame", "mode": "blackbody"}
+    assert build.missing(d, w) == ["volumes[0].emission_grid"]
+    with pytest.raises(RuntimeError, match="cannot take volumes.0..emission_grid"):
+        build.scene(w, w.default_context(), d)
 
 
 def test_bad_value_is_the_library_s_message():

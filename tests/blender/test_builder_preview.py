@@ -2,8 +2,8 @@
 the scene builder (the add-on's core/build.py), no scene JSON: the peer is
 what the add-on did before, the same scene description read by the
 library's JSON reader (wisp.Scene(description)).  Same bits: the preview's
-pixels (every light mode this library's builder takes; the others are
-named) and every exported file are identical, tolerance 0."""
+pixels in every light mode and every exported file are identical, tolerance 0.  (A fire's emission grid has no builder call
+yet; test_sim_volumes renders it through the reader, with a warning.)"""
 import os
 import sys
 
@@ -52,15 +52,7 @@ for mode in ("single", "multiple", "path"):
     dg = bpy.context.evaluated_depsgraph_get()
     doc = scene_dict.scene_dict(sc, dg, 32, 20, 1, sky_light=True)
     gaps = build.missing(doc, w)
-    if gaps:
-        try:  # an ERROR report raises in background mode
-            r = bpy.ops.wisp.render_preview(percentage=100)
-        except RuntimeError as e:
-            r = {"CANCELLED"} if "cannot take" in str(e) else str(e)
-        T.check(r == {"CANCELLED"}, "%s: the preview refuses what the builder cannot take "
-                "(%s) rather than render another scene" % (mode, ", ".join(gaps)))
-        print("SKIP %s: this library's builder cannot take %s" % (mode, ", ".join(gaps)))
-        continue
+    T.check(gaps == [], "%s: the builder takes the whole description (%s)" % (mode, gaps))
     T.check(bpy.ops.wisp.render_preview(percentage=100) == {"FINISHED"}, "Render preview, %s"
             % mode)
     px = np.empty(32 * 20 * 4, np.float32)
@@ -71,7 +63,7 @@ for mode in ("single", "multiple", "path"):
     T.check((px == want).all(), "%s: the builder's preview is the reader's, bit for bit "
             "(largest difference %g)" % (mode, np.abs(px - want).max()))
     ran.append(mode)
-T.check("single" in ran, "the thesis's single scattering is compared: %s" % ran)
+T.check(ran == ["single", "multiple", "path"], "every light mode compared: %s" % ran)
 
 # The export: every file the builder's scene writes is the reader's.
 dg = bpy.context.evaluated_depsgraph_get()

@@ -1,14 +1,18 @@
 """A scene description (scene.description(): the scene format's keys as
 plain data) made a committed library scene through the library's scene
 builder (wisp.Scene.create and its setters), one call per part: camera,
-image, background and ambient, lights, the march settings, and each
-volume with its optics.  No scene JSON is written or parsed: each value
+image and its view, background and ambient, lights, the march settings,
+the sky light, and each volume with its optics.  No scene JSON is written or parsed: each value
 goes to the builder call that checks it, and a bad one fails with the
 library's message naming the call and the field.
 
 What the builder of the loaded library cannot take is listed by
-missing(description): the Blender layer reports it rather than rendering
-something else silently."""
+missing(description).  Today that is one key: a grid volume's
+"emission_grid" (a fire's flame grid read from the user's .vdb), for
+which wisp.h has no builder or volume call; library_scene() then reads
+the description with the library's scene reader instead, and says so, so
+that a fire still renders as it did (the Blender layer shows the note as
+a WARNING)."""
 
 from .. import binding
 from .volumes import make_volume
@@ -27,11 +31,12 @@ def missing(d, wisp=None):
     s = w.Scene
     out = []
     march = dict(d.get("march", {}))
-    march.pop("integrator", None)
-    if march and not _has(s, "set_march"):
-        out += ["march.%s" % k for k in sorted(march)]
+    if set(march) - {"integrator"} and not _has(s, "set_march"):
+        out += ["march.%s" % k for k in sorted(set(march) - {"integrator"})]
     if d.get("sky_light") and not _has(s, "set_sky_light"):
         out.append("sky_light")
+    if set(d.get("image", {})) & {"exposure", "view"} and not _has(s, "set_view"):
+        out += ["image.%s" % k for k in sorted(set(d["image"]) & {"exposure", "view"})]
     for i, v in enumerate(d.get("volumes", ())):
         if "emission_grid" in v and not _has(s, "add_volume_emission_grid"):
             out.append("volumes[%d].emission_grid" % i)
@@ -82,11 +87,13 @@ def scene(w, ctx, d):
     s.set_background(d["background"], d["ambient"])
     if "lights" in d:
         s.set_lights(d["lights"])
-    march = dict(d.get("march", {}))
-    if "integrator" in march:
-        s.set_integrator(march.pop("integrator"))
-    if march:
-        s.set_march(**march)
+    march = d.get("march", {})
+    if set(march) - {"integrator"}:
+        s.set_march(**march)  # every march setting, the integrator too
+    elif "integrator" in march:
+        s.set_integrator(march["integrator"])
+    if "exposure" in im or "view" in im:
+        s.set_view(im.get("exposure", 0.0), im.get("view", "standard"))
     if d.get("sky_light"):
         s.set_sky_light(True)
     for v in d["volumes"]:
@@ -103,3 +110,16 @@ def scene(w, ctx, d):
         if "emission_grid" in v:
             s.add_volume_emission_grid(v["name"], v["file"], v["emission_grid"])
     return s.commit()
+
+
+def library_scene(w, ctx, d):
+    """(the committed wisp.Scene of description d, a note or ""): built
+    through the builder (scene()); where missing() names keys the builder
+    cannot take, read from d by the library's scene reader, the note
+    naming those keys."""
+    gaps = missing(d, w)
+    if not gaps:
+        return scene(w, ctx, d), ""
+    return (w.Scene(d, context=ctx, name="blender scene"),
+            "read through the scene reader: this library's scene builder cannot take %s"
+            % ", ".join(gaps))
