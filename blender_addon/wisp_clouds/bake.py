@@ -35,9 +35,6 @@ suspended = False  # True while Bake sequence steps through frames
 synchronous = None
 
 
-cache_dir = cache.cache_dir
-
-
 def snapshot(ob, props, scene, res):
     """Everything a bake needs, as plain Python values (thread-safe): the
     core's bake job of ob's volume description."""
@@ -157,7 +154,7 @@ def request(ob, props=None, scene=None):
         return str(e)
     job["gen"] = gen
     try:
-        job["path"] = os.path.join(cache_dir(scene), "%s%06d.vdb" % (_prefix(ob), gen))
+        job["path"] = os.path.join(cache.cache_dir(scene), "%s%06d.vdb" % (_prefix(ob), gen))
     except RuntimeError as e:
         ob.wisp.bake_error = str(e)
         return str(e)
