@@ -243,6 +243,12 @@ def _description(sky_light=False, mode="single", rotated=False):
                              scene.view("Standard", 0.0) if sky_light else None)
 
 
+def _cloud_pixels(a):
+    """Pixels whose red differs from the background's 0.2 by more than
+    0.02: where the volume is (the pictures compared must show it)."""
+    return int((abs(a[:, :, 0] - 0.2) > 0.02).sum())
+
+
 def _pair(d):
     built = build.scene(w, w.default_context(), d)
     parsed = w.Scene(d)
@@ -254,7 +260,7 @@ def test_built_scene_renders_as_parsed(rotated):
     d = _description(rotated=rotated)
     built, parsed = _pair(d)
     a, b = w.render(parsed), w.render(built)
-    assert a.shape == (16, 24, 3) and a.max() > 0.3 and (a - 0.2).std() > 0.01
+    assert a.shape == (16, 24, 3) and _cloud_pixels(a) > 20
     assert (a == b).all(), "largest difference %g" % abs(a - b).max()
 
 
@@ -266,7 +272,7 @@ def test_built_preview_renders_as_parsed(mode):
     assert build.missing(d, w) == []
     built, parsed = _pair(d)
     a, b = w.render(parsed), w.render(built)
-    assert a.max() > 0.1 and (a == b).all(), "largest difference %g" % abs(a - b).max()
+    assert _cloud_pixels(a) > 20 and (a == b).all(), "largest difference %g" % abs(a - b).max()
 
 
 def test_built_scene_exports_as_parsed(tmp_path):
@@ -315,3 +321,40 @@ def test_bake_to_file(tmp_path):
     nz, ny, nx = got.shape
     assert ref.max() > 0.1 and got.max() == ref.max()
     assert got.sum() == pytest.approx(ref.sum(), rel=1e-6)
+
+
+@pytest.mark.parametrize("rotated", [False, True])
+def test_grid_volume_from_a_vdb(tmp_path, rotated):
+    # the user's own .vdb (as foreign.py reads one): its grid's active box,
+    # moved by Blender's voxel offset, placed by the object's matrix; the
+    # builder's volume renders as the reader's
+    if not w.has_openvdb():
+        pytest.skip("libwisp built without OpenVDB")
+    import numpy as np
+    z, y, x = np.mgrid[0:8, 0:10, 0:12].astype(np.float32)
+    a = np.clip(1.0 - ((x - 5.5) ** 2 / 25 + (y - 4.5) ** 2 / 16 + (z - 3.5) ** 2 / 9), 0, None)
+    g = w.Grid.from_array(a.astype(np.float32), bounds=((-1.2, -1.0, -0.8), (1.2, 1.0, 0.8)))
+    path = str(tmp_path / "user.vdb")
+    g.write_vdb(path)
+    c, s = math.cos(0.4), math.sin(0.4)
+    m = [[c, -s, 0, 0.2], [s, c, 0, 0], [0, 0, 1, 0.1], [0, 0, 0, 1]] if rotated \
+        else _m((1.5, 1.5, 1.5), (0.2, 0.0, 0.1))
+    opt = volumes.optics(0.05, (1, 1, 1), 1.0, (1, 1, 1), 0.0, "isotropic", {})
+    d = volumes.grid_volume("My Grid", path, "density", 4.0, opt, m, voxel_offset=-0.5)
+    info, _ = volumes.grid_info(path, "density")
+    h = info["voxel_size"]
+    assert abs(h[0] - 0.2) <= 1e-9 and d["name"] == "My_Grid" and d["file"] == path
+    lo = [info["world_min"][i] + 0.5 * h[i] for i in range(3)]  # Blender's half voxel
+    if rotated:
+        assert d["transform"] == {"matrix": volumes.matrix(m)} and close(d["bounds"]["min"], lo)
+    else:
+        assert close(d["bounds"]["min"], [m[i][3] + 1.5 * lo[i] for i in range(3)])
+    desc = _description()
+    desc["volumes"] = [d]
+    built, parsed = _pair(desc)
+    ra, rb = w.render(parsed), w.render(built)
+    assert _cloud_pixels(ra) > 20 and (ra == rb).all(), "largest difference %g" % abs(ra - rb).max()
+    with pytest.raises(RuntimeError, match="no grid named 'flame'"):
+        volumes.grid_volume("g", path, "flame", 1.0, opt, m)
+    with pytest.raises(RuntimeError, match="does not exist"):
+        volumes.grid_volume("g", str(tmp_path / "none.vdb"), "density", 1.0, opt, m)
