@@ -269,7 +269,7 @@ def test_built_preview_renders_as_parsed(mode):
     d = _description(sky_light=True, mode=mode)
     if mode == "multiple":  # a coarse light grid keeps it fast (the add-on's true is res 40)
         d["march"]["multiple_scattering"] = {"res": 8, "paths": 4}
-    assert build.missing(d, w) == []
+    assert build.missing(d) == []
     built, parsed = _pair(d)
     a, b = w.render(parsed), w.render(built)
     assert _cloud_pixels(a) > 20 and (a == b).all(), "largest difference %g" % abs(a - b).max()
@@ -290,9 +290,9 @@ def test_built_scene_exports_as_parsed(tmp_path):
 
 def test_emission_grid_is_the_one_gap():
     d = _description()
-    assert build.missing(d, w) == []
+    assert build.missing(d) == []
     d["volumes"][0]["emission_grid"] = {"grid": "flame", "mode": "blackbody"}
-    assert build.missing(d, w) == ["volumes[0].emission_grid"]
+    assert build.missing(d) == ["volumes[0].emission_grid"]
     with pytest.raises(RuntimeError, match="cannot take volumes.0..emission_grid"):
         build.scene(w, w.default_context(), d)
 

@@ -51,7 +51,7 @@ for mode in ("single", "multiple", "path"):
     st.preview_light = mode
     dg = bpy.context.evaluated_depsgraph_get()
     doc = scene_dict.scene_dict(sc, dg, 32, 20, 1, sky_light=True)
-    gaps = build.missing(doc, w)
+    gaps = build.missing(doc)
     T.check(gaps == [], "%s: the builder takes the whole description (%s)" % (mode, gaps))
     T.check(bpy.ops.wisp.render_preview(percentage=100) == {"FINISHED"}, "Render preview, %s"
             % mode)

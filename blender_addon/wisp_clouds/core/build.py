@@ -2,45 +2,29 @@
 plain data) made a committed library scene through the library's scene
 builder (wisp.Scene.create and its setters), one call per part: camera,
 image and its view, background and ambient, lights, the march settings,
-the sky light, and each volume with its optics.  No scene JSON is written or parsed: each value
-goes to the builder call that checks it, and a bad one fails with the
-library's message naming the call and the field.
+the sky light, and each volume with its optics.  No scene JSON is written
+or parsed: each value goes to the builder call that checks it, and a bad
+one fails with the library's message naming the call and the field.
 
-What the builder of the loaded library cannot take is listed by
-missing(description).  Today that is one key: a grid volume's
-"emission_grid" (a fire's flame grid read from the user's .vdb), for
-which wisp.h has no builder or volume call; library_scene() then reads
-the description with the library's scene reader instead, and says so, so
-that a fire still renders as it did (the Blender layer shows the note as
-a WARNING)."""
+What the builder cannot take is listed by missing(description).  Today
+that is one key: a grid volume's "emission_grid" (a fire's flame grid
+read from the user's .vdb), for which wisp.h has no builder or volume
+call; library_scene() then reads the description with the library's
+scene reader instead, and says so, so that a fire still renders as it did
+(the Blender layer shows the note as a WARNING)."""
 
-from .. import binding
 from .volumes import make_volume
 
 _OPTICS = ("absorption", "scattering", "emission", "extinction", "phase")
 
 
-def _has(scene, name):
-    return callable(getattr(scene, name, None))
-
-
-def missing(d, wisp=None):
-    """The keys of description d this library's builder cannot take, as a
-    list of scene-format paths ([] when it takes them all)."""
-    w = wisp or binding.require()
-    s = w.Scene
-    out = []
-    march = dict(d.get("march", {}))
-    if set(march) - {"integrator"} and not _has(s, "set_march"):
-        out += ["march.%s" % k for k in sorted(set(march) - {"integrator"})]
-    if d.get("sky_light") and not _has(s, "set_sky_light"):
-        out.append("sky_light")
-    if set(d.get("image", {})) & {"exposure", "view"} and not _has(s, "set_view"):
-        out += ["image.%s" % k for k in sorted(set(d["image"]) & {"exposure", "view"})]
-    for i, v in enumerate(d.get("volumes", ())):
-        if "emission_grid" in v and not _has(s, "add_volume_emission_grid"):
-            out.append("volumes[%d].emission_grid" % i)
-    return out
+def missing(d):
+    """The keys of description d the library's builder cannot take, as a
+    list of scene-format paths ([] when it takes them all): a grid
+    volume's emission_grid, which wisp.h has no builder or volume call
+    for."""
+    return ["volumes[%d].emission_grid" % i for i, v in enumerate(d.get("volumes", ()))
+            if "emission_grid" in v]
 
 
 def _grid_volume(w, ctx, v):
@@ -73,7 +57,7 @@ def scene(w, ctx, d):
     """The committed wisp.Scene of description d (on context ctx); raises
     RuntimeError naming what the library's builder cannot take
     (missing()), WispError for a value it refuses."""
-    gaps = missing(d, w)
+    gaps = missing(d)
     if gaps:
         raise RuntimeError("this wisp library's scene builder cannot take %s"
                            % ", ".join(gaps))
@@ -107,8 +91,6 @@ def scene(w, ctx, d):
         except Exception:
             vol.close()
             raise
-        if "emission_grid" in v:
-            s.add_volume_emission_grid(v["name"], v["file"], v["emission_grid"])
     return s.commit()
 
 
@@ -117,7 +99,7 @@ def library_scene(w, ctx, d):
     through the builder (scene()); where missing() names keys the builder
     cannot take, read from d by the library's scene reader, the note
     naming those keys."""
-    gaps = missing(d, w)
+    gaps = missing(d)
     if not gaps:
         return scene(w, ctx, d), ""
     return (w.Scene(d, context=ctx, name="blender scene"),
