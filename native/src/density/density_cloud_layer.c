@@ -140,7 +140,14 @@ typedef struct layer_state {
     float max_top; /* the highest h any profile reaches (with h' <= h / 0.35) */
 } layer_state;
 
-static float frac01(float x) { return x - floorf(x); }
+/* x's fraction in [0, 1]; 0 when x is not finite (a map coordinate past
+ * float's range, as a drift over a region narrower than 1e-37 m gives: any
+ * texel is then as good as another, and a NaN must not reach an int cast). */
+static float frac01(float x)
+{
+    float f = x - floorf(x);
+    return isfinite(f) ? f : 0.0f;
+}
 
 /* Bilinear over texel centres, wrapping. */
 static float map_lookup(const float *map, int nx, int ny, float u, float v)
@@ -375,7 +382,10 @@ static float layer_max(const wisp_volume *v, aabb box, float t)
     const float s1 = (fminf(box.max.x, b.max.x) - wx - b.min.x) * sx + 0.5f;
     const float r0 = (fmaxf(box.min.y, b.min.y) - wy - b.min.y) * sy - 1.5f;
     const float r1 = (fminf(box.max.y, b.max.y) - wy - b.min.y) * sy + 0.5f;
-    if (!(isfinite(s0) && isfinite(s1) && isfinite(r0) && isfinite(r1)))
+    /* beyond +-4e18 texels (or not finite) the texel index has no long: the
+     * box is then answered with the bound, never wrongly empty */
+    const float lim = 4.0e18f;
+    if (!(fabsf(s0) < lim && fabsf(s1) < lim && fabsf(r0) < lim && fabsf(r1) < lim))
         return dens;
     const long i0 = (long)floorf(s0), i1 = (long)floorf(s1) + 1;
     const long j0 = (long)floorf(r0), j1 = (long)floorf(r1) + 1;
