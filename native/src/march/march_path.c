@@ -21,6 +21,13 @@
  * does the same). */
 #define PATH_RR_TRANSMITTANCE 0.05f
 #define PATH_RR_KILL 0.75f
+/* Null collisions one transmittance estimate, or one path, draws at most
+ * (MARCH_MAX_STEPS, the marcher's own guard): where a majorant lies far
+ * above the density it bounds (a model's max_density of 1e6 over a box
+ * that is mostly empty) nearly every collision is null, and a shadow ray
+ * or a free flight would draw majorant x length of them (billions).  At
+ * the cap the estimate ends where it is: biased, but the render ends. */
+#define PATH_MAX_NULLS MARCH_MAX_STEPS
 
 static float vmax(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
 
@@ -66,7 +73,8 @@ static vec3 transmittance(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d
         if (for_solid ? mv->shadow != SHADOW_DENSITY : !march_volume_shadows(mc, w, (size_t)a))
             continue;
         float s = 0.0f, mu;
-        while (next_collision(mv, p, dir, s, dist, r, &s, &mu)) {
+        size_t left = PATH_MAX_NULLS;
+        while (left-- > 0 && next_collision(mv, p, dir, s, dist, r, &s, &mu)) {
             vec3 st = v3_scale(mv->extinction, density_at(mc, sc, mv, v3_madd(p, dir, s)));
             T = v3(T.x * fmaxf(0.0f, 1.0f - st.x / mu), T.y * fmaxf(0.0f, 1.0f - st.y / mu),
                    T.z * fmaxf(0.0f, 1.0f - st.z / mu));
@@ -218,6 +226,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
      * sources along the way (light scattered once more) are not counted */
     int last = 0;
     float pdf = 0.0f; /* the phase's density of the direction d was drawn with */
+    size_t nulls = 0;
     for (;;) {
         solid_hit hit;
         int has_hit = s->solid_count && solids_first_hit(s->solids, s->solid_count, o, d, 0.0f, INFINITY, &hit);
@@ -258,6 +267,8 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             if (!(u >= wa))
                 return L; /* absorbed (also when every weight is 0) */
             if (u >= wa + ws) {
+                if (++nulls >= PATH_MAX_NULLS)
+                    return L;
                 float k = (wa + ws + wn) / (mu * wn);
                 beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
                 if (!next_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
