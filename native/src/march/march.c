@@ -422,7 +422,19 @@ void march_light_geometry(const march_light *L, vec3 p, vec3 *to_light, float *d
     if (L->type == LIGHT_POINT) {
         vec3 v = v3_sub(L->position, p);
         float r = v3_len(v);
-        *to_light = r > 0.0f ? v3_scale(v, 1.0f / r) : v3(0, 0, 1);
+        /* Beyond about 1.8e19 m the squared length overflows float and r
+         * is inf: the direction is then taken from v scaled by its largest
+         * component (v / inf would be the zero vector, a shadow ray that
+         * marches in place). */
+        float m = fmaxf(fabsf(v.x), fmaxf(fabsf(v.y), fabsf(v.z)));
+        if (r > 0.0f && isfinite(r)) {
+            *to_light = v3_scale(v, 1.0f / r);
+        } else if (m > 0.0f && isfinite(m)) {
+            vec3 u = v3_scale(v, 1.0f / m);
+            *to_light = v3_scale(u, 1.0f / v3_len(u));
+        } else {
+            *to_light = v3(0, 0, 1);
+        }
         *dist = r;
         float fade = 1.0f;
         /* POV-Ray point light: no inverse square unless fade is set
