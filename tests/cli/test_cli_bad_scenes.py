@@ -79,6 +79,10 @@ EXPECT = {
     "layer_map_colour.json": 'volumes[0].weather_map: the weather map "colour_map.png" is not greyscale',
     "layer_map_not_png.json": 'volumes[0].weather_map: the weather map "not_a_png.png" is not a readable PNG',
     "layer_map_wrong_model.json": "volumes[0].weather_map: only the cloud_layer model reads a weather map",
+    "layer_map_folder.json": "is a folder, not a PNG weather map",  # path: test below
+    "layer_map_number.json": "volumes[0].weather_map: expected a greyscale PNG file name",
+    "layer_map_empty_name.json": 'volumes[0].weather_map: expected a greyscale PNG file name (relative to the scene\'s folder), got the string ""',
+    "layer_map_truncated.json": 'volumes[0].weather_map: the weather map "truncated_map.png" is not a readable PNG: ',
     "emission_grid_missing.json": "fire.vdb: no grid named 'fuel'",
     "emission_grid_vec3.json": "fire.vdb: grid 'velocity' holds vec3s",
     "emission_grid_negative_temperature.json":
@@ -142,6 +146,14 @@ def test_bad_scene_render_keeps_old_output(tmp_path, name):
     check(run("render", scene, "-o", out, "--quiet", env=ENV), scene, name)
     assert out.read_bytes() == b"precious"
     assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]
+
+
+def test_weather_map_folder_names_the_path(tmp_path):
+    # the message names the folder it met, so the JSON path comes first
+    scene = copy_bad(tmp_path, "layer_map_folder.json")
+    r = run("bake", scene, "-o", tmp_path / "out.df3", "--res", "4", env=ENV)
+    check(r, scene, "layer_map_folder.json")
+    assert ('volumes[0].weather_map: "%s/." is a folder' % tmp_path) in r.stderr, r.stderr
 
 
 def test_bad_scene_bake_keeps_old_output(tmp_path):

@@ -1,6 +1,5 @@
-# Fuzz tier.  Three targets over the surfaces that
-# take hostile input: the scene JSON reader (fuzz_scene.c), the df3 reader
-# (fuzz_df3.c) and parameter setting through the public API (fuzz_params.c).
+# Fuzz tier: one target per surface that takes hostile input (README.md
+# lists them; docs/reliability.md says what each covers).
 #
 # In every build: fuzz_replay_<t> (the target + fuzz_replay.c's main, linked
 # to wisp_static) replays corpus/<t>/ and regressions/<t>/ as the tests
@@ -11,7 +10,7 @@
 # fuzz_<t> is a libFuzzer binary over a copy of the library compiled with
 # -fsanitize=fuzzer-no-link,address,undefined, and fuzz.run.<t> (label fuzz)
 # is a bounded run of WISP_FUZZ_SECONDS seconds from the seed corpus.
-set(WISP_FUZZ_TARGETS scene df3 params pfm png brick build)
+set(WISP_FUZZ_TARGETS scene df3 params pfm png brick build weather)
 # The .vdb target needs the OpenVDB module (native/CMakeLists.txt).
 if(TARGET wisp_vdb)
   list(APPEND WISP_FUZZ_TARGETS vdb)
@@ -42,6 +41,8 @@ endif()
 set(fuzz_extra_pfm ${CMAKE_CURRENT_SOURCE_DIR}/seeds/pfm)
 set(fuzz_extra_png ${CMAKE_CURRENT_SOURCE_DIR}/seeds/png)
 set(fuzz_extra_vdb ${CMAKE_CURRENT_SOURCE_DIR}/seeds/vdb)
+# The weather map target reads its own grey maps and every PNG layout.
+set(fuzz_extra_weather ${CMAKE_CURRENT_SOURCE_DIR}/seeds/weather ${CMAKE_CURRENT_SOURCE_DIR}/seeds/png)
 
 foreach(t ${WISP_FUZZ_TARGETS})
   add_executable(fuzz_replay_${t} fuzz_${t}.c fuzz_replay.c)
@@ -91,14 +92,27 @@ if(WISP_FUZZ)
   # values, at any size): CLOUD_CELLS (the cloud model's culling cells) 2
   # a side and MARCH_SKIP_RES (the marcher's empty-space cells) 4 instead of
   # 32, NOISE_LATTICE_N (Ebert's value lattice) 8 instead of 64,
-  # LAYER_MAP_CAP (a cloud layer's procedural maps) 32 texels across instead
-  # of up to 2048.  At full size they cost tens of milliseconds an input
+  # LAYER_MAP_CAP (a cloud layer's procedural maps) 4 texels across instead
+  # of up to 2048, MARCH_MAX_STEPS (steps of one march segment at most) 64
+  # instead of 65536.  At full size they cost tens of milliseconds an input
   # under ASan (a 1 MiB noise table per committed volume, 32^3 cell tests
-  # per cloud and per render), and a layer's maps up to seconds.
+  # per cloud and per render, a layer's 32 x 32 maps were 60 % of a
+  # fuzz_params run), a layer's maps up to seconds, and a segment that hits
+  # the step cap (a shadow ray of inf length) a second per render.
   # PUBLIC, so that the targets, which read private headers, see the same
   # struct layouts.
   target_compile_definitions(wisp_fuzz_lib PRIVATE WISP_BUILDING_LIBRARY WISP_HAVE_OPENVDB=0
-    PUBLIC WISP_STATIC CLOUD_CELLS=2 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8 LAYER_MAP_CAP=32)
+    PUBLIC WISP_STATIC CLOUD_CELLS=2 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8 LAYER_MAP_CAP=4
+    MARCH_MAX_STEPS=64)
+  # The marcher and the renderer keep edge coverage but not comparison
+  # tracing (-fsanitize-coverage=trace-cmp): their loop bounds and float
+  # tests say nothing a mutation could use, and their callbacks were a
+  # third of a fuzz_scene run (perf).  The readers, where comparisons with
+  # the input's bytes guide the fuzzer, keep it.
+  file(GLOB fuzz_nocmp_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/src/march/*.c
+    ${PROJECT_SOURCE_DIR}/native/src/render/*.c)
+  set_source_files_properties(${fuzz_nocmp_sources} TARGET_DIRECTORY wisp_fuzz_lib
+    PROPERTIES COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
   target_include_directories(wisp_fuzz_lib
     PUBLIC ${PROJECT_SOURCE_DIR}/native/include ${PROJECT_BINARY_DIR}/native/include
     PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS} ${WISP_OPENEXR_INCLUDE_DIRS})

@@ -130,7 +130,9 @@ static inline void fuzz_check_density(const wisp_volume *v, double x, double y, 
 }
 
 /* Probes a committed volume at its centre, corners, faces and outside, then
- * bakes a 3x3x3 grid single-threaded; every value must be >= 0 and finite. */
+ * bakes a 2x2x2 grid single-threaded (the bake's sampling code is the same
+ * at any size, and eight values cost a third of 27); every value must be
+ * >= 0 and finite. */
 static inline void fuzz_probe_volume(wisp_context *ctx, const wisp_volume *v, double t)
 {
     double lo[3], hi[3];
@@ -150,11 +152,11 @@ static inline void fuzz_probe_volume(wisp_context *ctx, const wisp_volume *v, do
     wisp_volume_density_batch(v, 4, xs, ys, zs, (float)t, out);
     for (int i = 0; i < 4; i++)
         FUZZ_ASSERT(out[i] >= 0.0f && isfinite(out[i]));
-    float grid[27];
-    wisp_status s = wisp_bake_into(v, 3, 3, 3, t, NULL, NULL, grid);
+    float grid[8];
+    wisp_status s = wisp_bake_into(v, 2, 2, 2, t, NULL, NULL, grid);
     FUZZ_ASSERT_MESSAGE(ctx, s);
     if (s == WISP_STATUS_OK)
-        for (int i = 0; i < 27; i++)
+        for (int i = 0; i < 8; i++)
             FUZZ_ASSERT(grid[i] >= 0.0f && isfinite(grid[i]));
 }
 

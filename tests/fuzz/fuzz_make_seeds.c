@@ -1,11 +1,14 @@
-/* fuzz_make_seeds.c: writes the seed corpora of fuzz_pfm, fuzz_png and
- * fuzz_vdb: small valid files made by wisp's own writers, plus the PNG
- * layouts wisp reads but does not write (grey at 1, 2, 4, 8 and 16 bits,
- * grey + alpha, palette with transparency, RGBA, interlaced), made with
- * libpng, and a grey big-endian PFM.
+/* fuzz_make_seeds.c: writes the seed corpora of fuzz_pfm, fuzz_png,
+ * fuzz_vdb and fuzz_weather: small valid files made by wisp's own writers,
+ * plus the PNG layouts wisp reads but does not write (grey at 1, 2, 4, 8
+ * and 16 bits, grey + alpha, palette with transparency, RGBA, interlaced),
+ * made with libpng, a grey big-endian PFM, and grey weather maps (coverage
+ * codes below and across a layer's threshold, one map larger than
+ * fuzz_weather's 4096-texel type-map limit).
  *
- *   fuzz_make_seeds DIR    writes DIR/pfm/, DIR/png/, DIR/vdb/ (the folders
- *                          must exist; the .vdb seeds need the OpenVDB module)
+ *   fuzz_make_seeds DIR    writes DIR/pfm/, DIR/png/, DIR/vdb/, DIR/weather/
+ *                          (the folders must exist; the .vdb seeds need the
+ *                          OpenVDB module)
  *
  * The files are checked in under tests/fuzz/seeds/ (read by the runs and
  * replays beside the minimised corpus/, never minimised themselves); run
@@ -121,6 +124,46 @@ static void write_grey_pfm(void)
     fclose(f);
 }
 
+/* A w x h grey PNG (8 or 16 bits) for fuzz_weather: codes rising from 0 to
+ * top across the map, row by row. */
+static void write_weather_map(const char *name, int w, int h, int depth, unsigned top)
+{
+    FILE *f = fopen(path_of("weather", name), "wb");
+    if (!f) {
+        perror(name);
+        exit(1);
+    }
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png_create_info_struct(png);
+    if (setjmp(png_jmpbuf(png))) {
+        fprintf(stderr, "fuzz_make_seeds: libpng failed on %s\n", name);
+        exit(1);
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, depth, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    size_t bpp = depth == 16 ? 2 : 1, n = (size_t)w * (size_t)h;
+    png_bytep row = malloc((size_t)w * bpp);
+    for (int y = 0; y < h; y++) {
+        for (int x = 0; x < w; x++) {
+            size_t k = (size_t)y * (size_t)w + (size_t)x;
+            unsigned v = n > 1 ? (unsigned)((double)top * (double)k / (double)(n - 1) + 0.5) : top;
+            if (depth == 16) {
+                row[2 * x] = (png_byte)(v >> 8);
+                row[2 * x + 1] = (png_byte)v;
+            } else {
+                row[x] = (png_byte)v;
+            }
+        }
+        png_write_row(png, row);
+    }
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    free(row);
+    fclose(f);
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 2) {
@@ -169,6 +212,10 @@ int main(int argc, char **argv)
     } else {
         fprintf(stderr, "fuzz_make_seeds: no OpenVDB module; .vdb seeds not written\n");
     }
+    write_weather_map("dark8_4x4.png", 4, 4, 8, 120);      /* every texel below 0.5 */
+    write_weather_map("ramp8_8x6.png", 8, 6, 8, 255);       /* clear to covered */
+    write_weather_map("ramp16_5x3.png", 5, 3, 16, 65535);
+    write_weather_map("ramp8_70x65.png", 70, 65, 8, 255);   /* > 4096 texels */
     wisp_context_destroy(ctx);
     return 0;
 }

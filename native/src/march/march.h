@@ -254,8 +254,11 @@ vec3 march_shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit *
 
 /* Steps in one segment at most: a guard against absurd step settings.
  * 2^16 is 512 times finer than the auto step, and keeps one pixel to tens
- * of milliseconds, which is what bounds how fast Ctrl-C takes effect. */
+ * of milliseconds, which is what bounds how fast Ctrl-C takes effect.  A
+ * build may lower it (the fuzz build does, tests/fuzz/CMakeLists.txt). */
+#ifndef MARCH_MAX_STEPS
 #define MARCH_MAX_STEPS (1u << 16)
+#endif
 
 /* Steps of about step in len: 1 to MARCH_MAX_STEPS, reckoned in float, as
  * len / step may be inf or NaN (a point light 1e30 m away) and casting that
