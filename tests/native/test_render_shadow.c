@@ -9,20 +9,27 @@
  * so 0.1 + 0.9 exp(-sigma L) under the slab ("shadow": "density") and
  * 0.1 + 0.9 outside it; "bounds" gives the hard shadow 0.1 exactly inside
  * the box's outline; "none" no shadow.  Tolerance 1e-3 (both integrators;
- * constant media along the shadow ray are integrated exactly by both). */
+ * constant media along the shadow ray are integrated exactly by both).
+ * A point light 1e25 m straight above (no fade: POV-Ray's point light has
+ * no inverse square) must cast the same shadow as the directional light:
+ * the light's offset is too long for its squared length in float, and its
+ * direction must still be straight up. */
 #include <math.h>
 
 #include "render_util.h"
 
 static char json[2048];
 
-static void make_scene(double L, double sigma, const char *shadow)
+static const char *const sun = "{\"type\": \"directional\", \"direction\": [0,0,-1], \"color\": [1,1,1]}";
+static const char *const far_point = "{\"type\": \"point\", \"position\": [0,0,1e25], \"color\": [1,1,1]}";
+
+static void make_scene(double L, double sigma, const char *shadow, const char *light)
 {
     snprintf(json, sizeof json,
              "{\"camera\": {\"type\": \"orthographic\", \"position\": [0,0,2], \"look_at\": [0,0,0],"
              " \"up\": [0,1,0], \"width\": 4.0},"
              " \"image\": {\"width\": 16, \"height\": 16}, \"background\": [0,0,0], \"ambient\": [1,1,1],"
-             " \"lights\": [{\"type\": \"directional\", \"direction\": [0,0,-1], \"color\": [1,1,1]}],"
+             " \"lights\": [%s],"
              " \"solids\": [{\"type\": \"plane\", \"normal\": [0,0,1], \"offset\": 0,"
              "   \"material\": {\"color\": [1,1,1], \"ambient\": 0.1, \"diffuse\": 0.9}}],"
              " \"volumes\": [{\"model\": \"uniform\", \"params\": {\"density\": 1},"
@@ -30,7 +37,7 @@ static void make_scene(double L, double sigma, const char *shadow)
              "  \"optics\": {\"absorption\": [%.17g,%.17g,%.17g], \"scattering\": [0,0,0]},"
              "  \"shadow\": \"%s\"}],"
              " \"march\": {\"termination\": 0}}",
-             3.0 + L, sigma, sigma, sigma, shadow);
+             light, 3.0 + L, sigma, sigma, sigma, shadow);
 }
 
 /* Largest deviation from the expected pixel: `inside` where the pixel
@@ -60,13 +67,14 @@ int main(void)
         double L = cases[c][0], sg = cases[c][1];
         const char *modes[3] = {"density", "bounds", "none"};
         double inside[3] = {0.1 + 0.9 * exp(-sg * L), 0.1, 1.0};
-        for (int m = 0; m < 3; m++) {
-            make_scene(L, sg, modes[m]);
+        for (int m = 0; m < 4; m++) {
+            /* m = 3: the density shadow again, under the far point light */
+            make_scene(L, sg, modes[m % 3], m < 3 ? sun : far_point);
             wisp_scene *s = ru_scene(ctx, json);
             for (int k = 0; s && k < 2; k++) {
                 wisp_image *im = ru_render(ctx, s, integ[k]);
                 if (im)
-                    CHECK_NEAR(dev(im, inside[m], 1.0), 0.0, 1e-3);
+                    CHECK_NEAR(dev(im, inside[m % 3], 1.0), 0.0, 1e-3);
                 wisp_image_destroy(im);
             }
             wisp_scene_destroy(s);
