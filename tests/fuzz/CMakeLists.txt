@@ -80,7 +80,15 @@ if(WISP_FUZZ)
   pkg_check_modules(FUZZ_CJSON REQUIRED IMPORTED_TARGET libcjson)
   find_package(PNG REQUIRED)
   find_package(OpenMP REQUIRED COMPONENTS C)
-  set(fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # The sanitizers of the fuzz build: ASan + UBSan (the bounded runs, CI),
+  # or UBSan alone for throughput (WISP_FUZZ_SANITIZE=undefined, the
+  # build-fuzz-ubsan of a long campaign: tests/fuzz/campaign.sh), whose
+  # corpus is then replayed under ASan + UBSan by fuzz.replay.<t>.
+  set(WISP_FUZZ_SANITIZE "address,undefined" CACHE STRING "Sanitizers of the fuzz build: address,undefined or undefined")
+  if(NOT WISP_FUZZ_SANITIZE MATCHES "^(address,undefined|undefined)$")
+    message(FATAL_ERROR "WISP_FUZZ_SANITIZE is \"${WISP_FUZZ_SANITIZE}\"; use address,undefined or undefined")
+  endif()
+  set(fuzz_flags -fsanitize=${WISP_FUZZ_SANITIZE} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
   # The library again, instrumented for coverage.  Its .vdb calls go to the
   # module named by WISP_VDB_MODULE (wisp_fuzz_vdb below, for fuzz_vdb).
@@ -138,7 +146,7 @@ if(WISP_FUZZ)
     set_target_properties(wisp_fuzz_vdb PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     target_compile_options(wisp_fuzz_vdb PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags}
       -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/sanitize_ignore.txt)
-    target_link_options(wisp_fuzz_vdb PRIVATE -fsanitize=address,undefined)
+    target_link_options(wisp_fuzz_vdb PRIVATE -fsanitize=${WISP_FUZZ_SANITIZE})
     target_compile_definitions(wisp_fuzz_vdb PRIVATE WISP_BUILDING_LIBRARY)
     target_include_directories(wisp_fuzz_vdb PRIVATE ${PROJECT_SOURCE_DIR}/native/include
       ${PROJECT_BINARY_DIR}/native/include ${WISP_PRIVATE_INCLUDE_DIRS} ${FUZZ_OPENVDB_INCLUDE_DIR})
