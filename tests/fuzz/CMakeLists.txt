@@ -102,7 +102,10 @@ if(WISP_FUZZ)
   # 32, NOISE_LATTICE_N (Ebert's value lattice) 8 instead of 64,
   # LAYER_MAP_CAP (a cloud layer's procedural maps) 4 texels across instead
   # of up to 2048, MARCH_MAX_STEPS (steps of one march segment at most) 64
-  # instead of 65536.  At full size they cost tens of milliseconds an input
+  # instead of 65536, MARCH_MAJORANT_RES (the path integrator's majorant
+  # cells) 4 a side instead of 32, PHASE_QUAD (Simpson intervals of a
+  # phase's mean cosine; values only) 64 instead of 4096 (the two were half
+  # of a fuzz_build run).  At full size they cost tens of milliseconds an input
   # under ASan (a 1 MiB noise table per committed volume, 32^3 cell tests
   # per cloud and per render, a layer's 32 x 32 maps were 60 % of a
   # fuzz_params run), a layer's maps up to seconds, and a segment that hits
@@ -111,7 +114,7 @@ if(WISP_FUZZ)
   # struct layouts.
   target_compile_definitions(wisp_fuzz_lib PRIVATE WISP_BUILDING_LIBRARY WISP_HAVE_OPENVDB=0
     PUBLIC WISP_STATIC CLOUD_CELLS=2 MARCH_SKIP_RES=4 NOISE_LATTICE_N=8 LAYER_MAP_CAP=4
-    MARCH_MAX_STEPS=64)
+    MARCH_MAX_STEPS=64 MARCH_MAJORANT_RES=4 PHASE_QUAD=64)
   # The marcher and the renderer keep edge coverage but not comparison
   # tracing (-fsanitize-coverage=trace-cmp): their loop bounds and float
   # tests say nothing a mutation could use, and their callbacks were a

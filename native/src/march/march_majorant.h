@@ -22,7 +22,11 @@
 #include "rng.h"
 #include "vec.h"
 
+/* (a build may lower it: the fuzz build uses 4, as any size gives an
+ * upper bound) */
+#ifndef MARCH_MAJORANT_RES
 #define MARCH_MAJORANT_RES 32
+#endif
 
 typedef struct march_majorant {
     float *cell;    /* n[0] n[1] n[2] density bounds, x fastest; NULL: not built */

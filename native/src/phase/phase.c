@@ -18,8 +18,11 @@ const size_t phase_kind_count = sizeof phase_kinds / sizeof phase_kinds[0];
 #define PHASE_PI 3.14159265358979323846
 /* Simpson intervals over alpha in [-1, 1] for the mean and maximum of a
  * kind without its own sampler: POV-Ray's Mie murky, the sharpest of them,
- * ((1 + alpha) / 2)^32, is integrated to 1e-9 relative. */
+ * ((1 + alpha) / 2)^32, is integrated to 1e-9 relative.  (A build may
+ * lower it: the fuzz build uses 64, which changes only the values.) */
+#ifndef PHASE_QUAD
 #define PHASE_QUAD 4096
+#endif
 /* Rejection tries before giving up on a sample (POV-Ray's Mie murky, the
  * worst case, accepts 5% of them: 1000 failures in a row have probability
  * 1e-22). */
