@@ -62,7 +62,9 @@ if [ ! -x "$bin" ]; then
     cmake --build "$dir" -j "$(nproc)" --target "fuzz_$target" >/dev/null ||
     { echo "campaign.sh: building fuzz_$target in $dir failed" >&2; exit 1; }
 fi
-if ! grep -q "WISP_FUZZ_SANITIZE:STRING=$sanitize\$" "$dir/CMakeCache.txt" 2>/dev/null; then
+# (a fuzz build configured before WISP_FUZZ_SANITIZE existed is ASan + UBSan)
+have=$(sed -n 's/^WISP_FUZZ_SANITIZE:STRING=//p' "$dir/CMakeCache.txt" 2>/dev/null)
+if [ "${have:-address,undefined}" != "$sanitize" ]; then
   echo "campaign.sh: $dir is not a $build fuzz build (WISP_FUZZ_SANITIZE in its CMakeCache.txt)" >&2
   exit 1
 fi
