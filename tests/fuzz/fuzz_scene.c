@@ -3,15 +3,15 @@
  * wisp_scene_parse() gets the input as a NUL-terminated string with a base
  * folder that holds two small df3 files (grid.df3, x.df3), so that "grid"
  * volumes with a relative "file" can succeed.  A parsed scene is then used as
- * a caller would: every volume probed and baked 3x3x3 (fuzz_common.h), names
+ * a caller would: every volume probed and baked 2x2x2 (fuzz_common.h), names
  * looked up, the image size read, and a one-pixel render with coarsened
  * march settings (below).  fuzz_scene_mutator.c is its structure-aware
  * mutator.
  *
  * Built for libFuzzer, the library is compiled with smaller set-up tables
- * (tests/fuzz/CMakeLists.txt: cloud culling cells and empty-space cells 4 a
- * side, noise lattice 8), so a committed cloud costs microseconds, not tens
- * of milliseconds; the replay build uses the library as shipped. */
+ * and step caps (tests/fuzz/CMakeLists.txt says which), so a committed cloud
+ * and its render cost microseconds, not tens of milliseconds; the replay
+ * build uses the library as shipped. */
 #include "fuzz_render.h"
 
 int LLVMFuzzerInitialize(int *argc, char ***argv);
