@@ -137,14 +137,16 @@ while [ "$done_execs" -lt "$want" ]; do
   echo "$done_execs" > "$state/done"
   printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$seg" "${n:-0}" "$done_execs" "${rate:-}" "${cov:-}" "${ft:-}" \
     "$files" "$crashes" "$build" >> "$record"
-  # The segment's new inputs that add coverage to the checked-in corpus go
-  # into it (-merge=1 only adds), so the corpus outlives this build folder.
+  # The segment's new inputs that add an edge to the checked-in corpus go
+  # into it (-merge=1 only adds; -use_counters=0, as the final minimisation:
+  # a hit-count variant of an edge keeps no file), so the corpus outlives
+  # this build folder without growing by every new feature.
   fresh=$state/fresh
   rm -rf "$fresh"
   mkdir -p "$fresh"
   find "$state/corpus" -maxdepth 1 -type f -newer "$state/segment-start" -exec cp {} "$fresh/" \;
   if [ -n "$(ls "$fresh")" ]; then
-    "$bin" -merge=1 -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" "${dict[@]}" "$here/corpus/$target" \
+    "$bin" -merge=1 -use_counters=0 -timeout=10 -rss_limit_mb=2048 -max_len="$max_len" "${dict[@]}" "$here/corpus/$target" \
       "$fresh" > "$state/merge-segment.txt" 2>&1 ||
       echo "campaign.sh: $target: merging the segment's inputs failed (see $state/merge-segment.txt)" >&2
   fi
