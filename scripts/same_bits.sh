@@ -2,8 +2,8 @@
 # scripts/same_bits.sh: the redesign check.  Renders every example scene and
 # every POV-Ray cross-check scene with both integrators, and writes the
 # POV-Ray export of each, into a folder; with a second folder, compares the
-# two byte for byte (a .pov's first line, the export's date, aside) and
-# names every file that differs.
+# two byte for byte (a .pov's first two lines, the export's date and the
+# scene's path, aside) and names every file that differs.
 #
 #   bash scripts/same_bits.sh render DIR [WISP]   # DIR/<scene>.<integrator>.pfm, DIR/<scene>.pov
 #   bash scripts/same_bits.sh compare OLD NEW     # exit 1 if any file differs
@@ -36,9 +36,10 @@ case "${1:-}" in
     n=0 bad=0
     while IFS= read -r f; do
       n=$((n + 1))
-      # a .pov's first line carries the export's date
+      # a .pov's first two lines carry the export's date and the scene's
+      # path (which differs between checkouts)
       case "$f" in
-        *.pov) same=$(cmp -s <(tail -n +2 "$old/$f") <(tail -n +2 "$new/$f") && echo 1) ;;
+        *.pov) same=$(cmp -s <(tail -n +3 "$old/$f") <(tail -n +3 "$new/$f") && echo 1) ;;
         *) same=$(cmp -s "$old/$f" "$new/$f" && echo 1) ;;
       esac
       [ -n "$same" ] || { echo "differs: $f"; bad=$((bad + 1)); }
