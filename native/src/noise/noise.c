@@ -100,6 +100,12 @@ void noise_tables_init(noise_tables *t, uint32_t seed)
         t->perm[i] = t->perm[i + 256] = p[i];
     for (int i = 0; i < 512; i++)
         t->perm32[i] = t->perm[i];
+    for (int Z = 0; Z < 256; Z++)
+        for (int A = 0; A < 511; A++) {
+            const uint8_t *c0 = t->perm + t->perm[A] + Z, *c1 = t->perm + t->perm[A + 1] + Z;
+            t->hash4[Z * 512 + A] = (uint16_t)((c0[0] & 15) | (c0[1] & 15) << 4 |
+                                               (c1[0] & 15) << 8 | (c1[1] & 15) << 12);
+        }
 
     /* Batch kernel level: the best the CPU runs, unless the environment
      * asks for the portable one (to compare the two end to end). */

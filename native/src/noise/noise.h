@@ -29,6 +29,15 @@ typedef struct noise_tables {
     /* perm widened to 32 bits, so the batch kernels gather
      * words rather than bytes. */
     int32_t perm32[512];
+    /* The last two levels of improved noise's hashing as one table of
+     * gradient rows: for Z in 0..255 and A in 0..510, hash4[Z * 512 + A]
+     * holds in its four nibbles, low first, the rows (& 15) of
+     * perm[perm[A] + Z], perm[perm[A] + Z + 1], perm[perm[A + 1] + Z] and
+     * perm[perm[A + 1] + Z + 1] (A = 511: 0).  With A = perm[X] + Y and B =
+     * perm[X + 1] + Y, a point's eight corner gradients are the nibbles of
+     * hash4[Z * 512 + A] and hash4[Z * 512 + B]: the AVX2 kernels read 3
+     * table entries per point instead of 14 (256 KB, within the L2 cache). */
+    uint16_t hash4[256 * 512];
     /* Which batch kernels run: NOISE_SIMD_AVX512 or
      * NOISE_SIMD_AVX2 when the CPU has them, else NOISE_SIMD_BASE (portable C: SSE2 on x86-64).  Set by
      * noise_tables_init; WISP_NOISE_SIMD=0 in the environment forces BASE.

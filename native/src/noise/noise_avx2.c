@@ -1,6 +1,6 @@
 /* noise_avx2.c: layer 1, the AVX2 batch kernels (noise_kernels.h): improved
- * noise's intrinsics kernel (noise_avx2_inline.h) over chunks, over a single
- * point's octaves and over whole fractal sums, and the portable cores of
+ * noise's intrinsics kernel (noise_avx2_inline.h) over arrays of points,
+ * over a single point's octaves and over whole fractal sums, and the portable cores of
  * Perlin 1985 and the lattice compiled for AVX2, which GCC vectorises.
  * Every function carries target("avx2") (no FMA: the bits stay the portable
  * C's), so the file builds for any x86-64 and the dispatch calls it only
@@ -17,12 +17,75 @@ DEFINE_CHUNK_AVX2(noise_avx2_perlin1985_chunk, perlin1985_core, NOISE_CHUNK)
 DEFINE_CHUNK_AVX2(noise_avx2_lattice_chunk, lattice_core, NOISE_CHUNK)
 DEFINE_CHUNK_AVX2(noise_avx2_lattice_oct8, lattice_core, 8)
 
-/* The chunk kernel on already wrapped lanes (chunk_basis). */
-__attribute__((target("avx2"))) void noise_avx2_improved_chunk(CHUNK_ARGS)
+/* Lanes i0 .. i0 + 7 of the arrays (those past n read as 0). */
+AVX2_INLINE void avx2_load_block(const float *x, const float *y, const float *z, size_t n,
+                                 size_t i0, __m256 *px, __m256 *py, __m256 *pz)
 {
-    for (int i = 0; i < NOISE_CHUNK; i += 8)
-        _mm256_storeu_ps(out + i, avx2_improved(t, _mm256_loadu_ps(x + i), _mm256_loadu_ps(y + i),
-                                                _mm256_loadu_ps(z + i)));
+    if (n - i0 >= 8) {
+        *px = _mm256_loadu_ps(x + i0);
+        *py = _mm256_loadu_ps(y + i0);
+        *pz = _mm256_loadu_ps(z + i0);
+        return;
+    }
+    float a[3][8] = {{0}};
+    memcpy(a[0], x + i0, (n - i0) * sizeof(float));
+    memcpy(a[1], y + i0, (n - i0) * sizeof(float));
+    memcpy(a[2], z + i0, (n - i0) * sizeof(float));
+    *px = _mm256_loadu_ps(a[0]);
+    *py = _mm256_loadu_ps(a[1]);
+    *pz = _mm256_loadu_ps(a[2]);
+}
+
+/* The lanes' hash4 entries into q (lanes already wrapped). */
+#define AVX2_ROWS(t, px, py, pz, q)                                                         \
+    do {                                                                                    \
+        int32_t X_[8], zy_[8];                                                              \
+        __m256i zyv_;                                                                       \
+        _mm256_storeu_si256((__m256i *)(void *)X_, avx2_cell(px, py, pz, &zyv_));           \
+        _mm256_storeu_si256((__m256i *)(void *)zy_, zyv_);                                  \
+        noise_rows_lanes(t, X_, zy_, q);                                                    \
+    } while (0)
+
+/* avx2_improved_rows on the lanes and the hash4 entries of q. */
+AVX2_INLINE __m256 avx2_improved_from(__m256 px, __m256 py, __m256 pz, uint16_t q[2][8])
+{
+    return avx2_improved_rows(px, py, pz, avx2_load_u16(q[0]), avx2_load_u16(q[1]));
+}
+
+/* noise_basis_batch for improved noise, 8 points a step, software
+ * pipelined: the table reads of step k + 1 (scalar, noise_rows_lanes) are
+ * issued next to the float part of step k (vector), so the two sides of
+ * the core work at once. */
+__attribute__((target("avx2"))) void noise_avx2_improved_batch(const noise_tables *t, size_t n,
+                                                              const float *x, const float *y,
+                                                              const float *z, float *out)
+{
+    if (n == 0)
+        return;
+    uint16_t q[2][2][8];
+    __m256 cx, cy, cz;
+    avx2_load_block(x, y, z, n, 0, &cx, &cy, &cz);
+    if (avx2_needs_wrap(cx, cy, cz))
+        AVX2_WRAP(cx, cy, cz);
+    AVX2_ROWS(t, cx, cy, cz, q[0]);
+    for (size_t i0 = 0, k = 0; i0 < n; i0 += 8, k ^= 1) {
+        __m256 nx = cx, ny = cy, nz = cz;
+        if (n - i0 > 8) {
+            avx2_load_block(x, y, z, n, i0 + 8, &nx, &ny, &nz);
+            if (avx2_needs_wrap(nx, ny, nz))
+                AVX2_WRAP(nx, ny, nz);
+            AVX2_ROWS(t, nx, ny, nz, q[k ^ 1]);
+        }
+        __m256 v = avx2_improved_from(cx, cy, cz, q[k]);
+        if (n - i0 >= 8) {
+            _mm256_storeu_ps(out + i0, v);
+        } else {
+            float s[8];
+            _mm256_storeu_ps(s, v);
+            memcpy(out + i0, s, (n - i0) * sizeof(float));
+        }
+        cx = nx, cy = ny, cz = nz;
+    }
 }
 
 /* fractal_k for improved noise at one point, its (at most 8) octaves as the
@@ -58,30 +121,21 @@ __attribute__((target("avx2"))) float noise_avx2_improved_fractal1(const noise_t
     return sum;
 }
 
-/* fractal_batch for improved noise: 8 points per vector, every octave on the
- * same registers (no chunk arrays), the sums as the single-point loop takes
- * them: sum += amp v, and (frac amp) v for a fractional last octave. */
-__attribute__((target("avx2"))) void noise_avx2_improved_fractal_batch(
-    const noise_tables *t, int absval, size_t n, const float *x, const float *y, const float *z,
-    int no, float frac, float lacunarity, float gain, float *out)
+/* The octaves a pipelined fractal takes at most (the API allows 16 and a
+ * fractional one); more go through the plain loop. */
+#define AVX2_MAX_OCTAVES 32
+
+/* fractal_batch for improved noise, one octave of 8 points a step, without
+ * pipelining: for more than AVX2_MAX_OCTAVES octaves. */
+AVX2_INLINE void avx2_fractal_plain(const noise_tables *t, int absval, size_t n, const float *x,
+                                    const float *y, const float *z, int no, float frac,
+                                    float lacunarity, float gain, float *out)
 {
     const __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
     for (size_t i0 = 0; i0 < n; i0 += 8) {
         size_t m = n - i0 < 8 ? n - i0 : 8;
         __m256 x0, y0, z0;
-        if (m == 8) {
-            x0 = _mm256_loadu_ps(x + i0);
-            y0 = _mm256_loadu_ps(y + i0);
-            z0 = _mm256_loadu_ps(z + i0);
-        } else {
-            float a[3][8] = {{0}};
-            memcpy(a[0], x + i0, m * sizeof(float));
-            memcpy(a[1], y + i0, m * sizeof(float));
-            memcpy(a[2], z + i0, m * sizeof(float));
-            x0 = _mm256_loadu_ps(a[0]);
-            y0 = _mm256_loadu_ps(a[1]);
-            z0 = _mm256_loadu_ps(a[2]);
-        }
+        avx2_load_block(x, y, z, n, i0, &x0, &y0, &z0);
         __m256 sum = _mm256_setzero_ps();
         float amp = 1.0f, freq = 1.0f;
         for (int o = 0; o <= no; o++) {
@@ -105,11 +159,117 @@ __attribute__((target("avx2"))) void noise_avx2_improved_fractal_batch(
         }
         float s[8];
         _mm256_storeu_ps(s, sum);
-        for (size_t l = 0; l < m; l++) {
-            if (!(fabsf(s[l]) <= FLT_MAX))
-                s[l] = isnan(s[l]) ? 0.0f : copysignf(FLT_MAX, s[l]);
-            out[i0 + l] = s[l];
+        for (size_t l = 0; l < m; l++)
+            out[i0 + l] = finite_or_max(s[l]);
+    }
+}
+
+/* Whether no octave of a block needs wrap_coord: every lane's |c| below
+ * lim, 2^23 / (the largest frequency), so |c freq| < 2^24 even after
+ * rounding (false for non-finite lanes). */
+AVX2_INLINE int avx2_block_in_range(__m256 x, __m256 y, __m256 z, __m256i lim_bits)
+{
+    const __m256i abs = _mm256_set1_epi32(0x7fffffff);
+    __m256i m = _mm256_max_epu32(_mm256_and_si256(_mm256_castps_si256(x), abs),
+                                 _mm256_and_si256(_mm256_castps_si256(y), abs));
+    m = _mm256_max_epu32(m, _mm256_and_si256(_mm256_castps_si256(z), abs));
+    return _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(m, lim_bits))) == 0;
+}
+
+/* fractal_batch for improved noise: 8 points a step, the octaves of a
+ * block on the same registers, the sums as the single-point loop takes
+ * them: sum += amp v, and (frac amp) v for a fractional last octave.
+ * Pipelined over the stream of (block, octave) steps as
+ * noise_avx2_improved_batch is over points: the next step's table reads go
+ * next to this step's float part. */
+__attribute__((target("avx2"))) void noise_avx2_improved_fractal_batch(
+    const noise_tables *t, int absval, size_t n, const float *x, const float *y, const float *z,
+    int no, float frac, float lacunarity, float gain, float *out)
+{
+    const int count = no + (frac > 0.0f);
+    if (count > AVX2_MAX_OCTAVES) {
+        avx2_fractal_plain(t, absval, n, x, y, z, no, frac, lacunarity, gain, out);
+        return;
+    }
+    if (n == 0)
+        return;
+    if (count == 0) {
+        memset(out, 0, n * sizeof *out);
+        return;
+    }
+    /* fractal_k's frequencies and weights, by the same products */
+    float freq[AVX2_MAX_OCTAVES], wt[AVX2_MAX_OCTAVES], fmax = 1.0f;
+    {
+        float amp = 1.0f, f = 1.0f;
+        for (int o = 0; o < count; o++) {
+            freq[o] = f;
+            wt[o] = o < no ? amp : frac * amp;
+            fmax = f > fmax ? f : fmax;
+            amp *= gain;
+            f *= lacunarity;
         }
+    }
+    float lim = 8388608.0f / fmax; /* 0 (no fast path) when fmax is inf */
+    int32_t lim_i;
+    memcpy(&lim_i, &lim, sizeof lim_i);
+    const __m256i lim_bits = _mm256_set1_epi32(lim_i);
+    const __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+
+    uint16_t q[2][2][8];
+    size_t i0 = 0;
+    int o = 0, k = 0;
+    __m256 x0, y0, z0, cx, cy, cz, sum = _mm256_setzero_ps();
+    avx2_load_block(x, y, z, n, 0, &x0, &y0, &z0);
+    int fast = avx2_block_in_range(x0, y0, z0, lim_bits);
+    {
+        __m256 f = _mm256_set1_ps(freq[0]);
+        cx = _mm256_mul_ps(x0, f), cy = _mm256_mul_ps(y0, f), cz = _mm256_mul_ps(z0, f);
+        if (!fast && avx2_needs_wrap(cx, cy, cz))
+            AVX2_WRAP(cx, cy, cz);
+        AVX2_ROWS(t, cx, cy, cz, q[0]);
+    }
+    for (;;) {
+        size_t ni0 = i0;
+        int on = o + 1;
+        if (on == count)
+            ni0 = i0 + 8, on = 0;
+        const int more = ni0 < n;
+        __m256 nx0 = x0, ny0 = y0, nz0 = z0, nx = cx, ny = cy, nz = cz;
+        int nfast = fast;
+        if (more) {
+            if (ni0 != i0) {
+                avx2_load_block(x, y, z, n, ni0, &nx0, &ny0, &nz0);
+                nfast = avx2_block_in_range(nx0, ny0, nz0, lim_bits);
+            }
+            __m256 f = _mm256_set1_ps(freq[on]);
+            nx = _mm256_mul_ps(nx0, f), ny = _mm256_mul_ps(ny0, f), nz = _mm256_mul_ps(nz0, f);
+            if (!nfast && avx2_needs_wrap(nx, ny, nz))
+                AVX2_WRAP(nx, ny, nz);
+            AVX2_ROWS(t, nx, ny, nz, q[k ^ 1]);
+        }
+        __m256 v = avx2_improved_from(cx, cy, cz, q[k]);
+        if (absval)
+            v = _mm256_and_ps(v, absmask);
+        sum = _mm256_add_ps(sum, _mm256_mul_ps(_mm256_set1_ps(wt[o]), v));
+        if (o == count - 1) {
+            const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(sum, absmask),
+                                                _mm256_set1_ps(FLT_MAX), _CMP_LE_OQ);
+            if (n - i0 >= 8 && _mm256_movemask_ps(finite) == 0xff) {
+                _mm256_storeu_ps(out + i0, sum);
+            } else {
+                float s[8];
+                _mm256_storeu_ps(s, sum);
+                size_t m = n - i0 < 8 ? n - i0 : 8;
+                for (size_t l = 0; l < m; l++)
+                    out[i0 + l] = finite_or_max(s[l]);
+            }
+            sum = _mm256_setzero_ps();
+        }
+        if (!more)
+            break;
+        i0 = ni0, o = on, k ^= 1;
+        x0 = nx0, y0 = ny0, z0 = nz0, fast = nfast;
+        cx = nx, cy = ny, cz = nz;
     }
 }
 #endif

@@ -47,7 +47,8 @@ static void chunk_basis(const noise_tables *t, wisp_noise_basis b, const float *
             return;
         }
 #endif
-        CALL_CHUNK(improved);
+        /* (at the AVX2 level noise_basis_batch does not come here) */
+        improved_chunk_base(t, x, y, z, out);
         return;
     case WISP_NOISE_PERLIN1985: CALL_CHUNK(perlin1985); return;
     case WISP_NOISE_LATTICE: CALL_CHUNK(lattice); return;
@@ -67,6 +68,12 @@ static void chunk_basis(const noise_tables *t, wisp_noise_basis b, const float *
 void noise_basis_batch(const noise_tables *t, wisp_noise_basis b, size_t n, const float *x,
                        const float *y, const float *z, float *out)
 {
+#if NOISE_HAVE_AVX2
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2) {
+        noise_avx2_improved_batch(t, n, x, y, z, out);
+        return;
+    }
+#endif
     float lx[NOISE_CHUNK], ly[NOISE_CHUNK], lz[NOISE_CHUNK], lv[NOISE_CHUNK];
     for (size_t i0 = 0; i0 < n; i0 += NOISE_CHUNK) {
         size_t m = n - i0 < NOISE_CHUNK ? n - i0 : NOISE_CHUNK;

@@ -254,11 +254,13 @@ void noise_wrap_lanes(float *a, int n);
 
 #if NOISE_HAVE_AVX2
 /* noise_avx2.c: chunk kernels (NOISE_CHUNK lanes; lattice_oct8: 8 lanes),
- * improved noise's single-point fractal (its at most 8 octaves as lanes)
+ * improved noise over n points (coordinates not yet wrapped), its
+ * single-point fractal (its at most 8 octaves as lanes)
  * and its fractal over arrays (absval selects turbulence; no = whole
  * octaves, frac = the fractional last one).  Call only when
  * noise_tables.simd >= NOISE_SIMD_AVX2. */
-void noise_avx2_improved_chunk(CHUNK_ARGS);
+void noise_avx2_improved_batch(const noise_tables *t, size_t n, const float *x, const float *y,
+                               const float *z, float *out);
 void noise_avx2_perlin1985_chunk(CHUNK_ARGS);
 void noise_avx2_lattice_chunk(CHUNK_ARGS);
 void noise_avx2_lattice_oct8(CHUNK_ARGS);
