@@ -167,6 +167,19 @@ WISP_API float wisp_noise_eval(const wisp_noise *noise, float x, float y, float 
  * wisp_noise_eval(noise, x[i], y[i], z[i]).  Thread-safe. */
 WISP_API void wisp_noise_eval_batch(const wisp_noise *noise, size_t n, const float *x,
                                     const float *y, const float *z, float *out);
+/* A box of points at a step: nx * ny * nz values at the points
+ * (origin[0] + (float)i step[0], origin[1] + (float)j step[1],
+ * origin[2] + (float)k step[2]), each coordinate one float multiply and one
+ * add, written to out[(k ny + j) nx + i] (x fastest; out holds nx ny nz
+ * floats).  Each value is bit-identical to wisp_noise_eval_batch (and
+ * wisp_noise_eval) at that point; for the unrotated fractals of improved
+ * noise it is computed faster, each axis's lattice work shared along the
+ * box (docs/noise.md, "Grid form").  Any size may be 0 (nothing written).
+ * WISP_STATUS_INVALID_ARGUMENT, with nothing written, for a NULL pointer or
+ * a count nx ny nz that overflows size_t.  Thread-safe. */
+WISP_API wisp_status wisp_noise_eval_grid(const wisp_noise *noise, const float origin[3],
+                                          const float step[3], size_t nx, size_t ny, size_t nz,
+                                          float *out);
 
 /* ------------------------------------------------------------------------ */
 /* 2D procedural textures (layer 2)                                          */

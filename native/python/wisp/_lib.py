@@ -203,6 +203,8 @@ _SIGNATURES = {
     "wisp_noise_eval": (c_float, [NOISE_P, c_float, c_float, c_float]),
     "wisp_noise_eval_batch": (None, [NOISE_P, c_size_t, POINTER(c_float), POINTER(c_float),
                                      POINTER(c_float), POINTER(c_float)]),
+    "wisp_noise_eval_grid": (ST, [NOISE_P, POINTER(c_float), POINTER(c_float), c_size_t, c_size_t,
+                                  c_size_t, POINTER(c_float)]),
     "wisp_texture_checker": (None, [c_float, c_float, c_float, POINTER(c_float),
                                     POINTER(c_float), POINTER(c_float)]),
     "wisp_gardner_desc_default": (None, [POINTER(GardnerDesc_t)]),

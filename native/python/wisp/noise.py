@@ -63,6 +63,24 @@ class Noise(Handle):
                                   zs.ctypes.data_as(fp), out.ctypes.data_as(fp))
         return out
 
+    def grid(self, origin, step, shape):
+        """The noise on a box of points: shape (nx, ny, nz) points from origin
+        at step (a number or one per axis), point (i, j, k) at origin + i step
+        per axis in float32.  Returns a float32 array of shape (nz, ny, nx),
+        bit-identical to calling the noise on those points
+        (wisp_noise_eval_grid)."""
+        lib = _lib.lib()
+        o = (ctypes.c_float * 3)(*[float(v) for v in origin])
+        st = np.broadcast_to(np.asarray(step, dtype=np.float64), (3,))
+        s = (ctypes.c_float * 3)(*[float(v) for v in st])
+        nx, ny, nz = (int(v) for v in shape)
+        if min(nx, ny, nz) < 0:
+            raise ValueError("grid: shape %r has a negative size" % (tuple(shape),))
+        out = np.empty((nz, ny, nx), np.float32)
+        fp = ctypes.POINTER(ctypes.c_float)
+        lib.wisp_noise_eval_grid(self, o, s, nx, ny, nz, out.ctypes.data_as(fp))
+        return out
+
 
 def checker(s, t, n, c1, c2):
     """Figure 2.1 checker colour at (s, t)."""

@@ -3,6 +3,7 @@
  * then only reads them, so a noise object may be used from many threads. */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 #include "context.h"
@@ -144,4 +145,38 @@ void wisp_noise_eval_batch(const wisp_noise *noise, size_t n, const float *x, co
     case WISP_FRACTAL_NONE: break;
     }
     noise_basis_batch(&noise->tables, d->basis, n, x, y, z, out);
+}
+
+/* Points per wisp_noise_eval_batch call of the rotated sums' grid rows. */
+#define GRID_ROW_CHUNK 256
+
+wisp_status wisp_noise_eval_grid(const wisp_noise *noise, const float origin[3],
+                                 const float step[3], size_t nx, size_t ny, size_t nz, float *out)
+{
+    if (!noise || !origin || !step || !out)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    if (ny != 0 && nx > SIZE_MAX / ny)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    if (nz != 0 && nx * ny > SIZE_MAX / nz)
+        return WISP_STATUS_INVALID_ARGUMENT;
+    const wisp_noise_desc *d = &noise->desc;
+    if (d->fractal != WISP_FRACTAL_FBM_ROTATED && d->fractal != WISP_FRACTAL_TURBULENCE_ROTATED) {
+        noise_fractal_grid(&noise->tables, d->basis, d->fractal, origin, step, nx, ny, nz,
+                           d->octaves, d->lacunarity, d->gain, out);
+        return WISP_STATUS_OK;
+    }
+    /* the rotated sums: their batch form row by row, at the same points */
+    float xs[GRID_ROW_CHUNK], ys[GRID_ROW_CHUNK], zs[GRID_ROW_CHUNK];
+    for (size_t k = 0; k < nz; k++)
+        for (size_t j = 0; j < ny; j++)
+            for (size_t i0 = 0; i0 < nx; i0 += GRID_ROW_CHUNK) {
+                const size_t m = nx - i0 < GRID_ROW_CHUNK ? nx - i0 : GRID_ROW_CHUNK;
+                for (size_t i = 0; i < m; i++) {
+                    xs[i] = origin[0] + (float)(i0 + i) * step[0];
+                    ys[i] = origin[1] + (float)j * step[1];
+                    zs[i] = origin[2] + (float)k * step[2];
+                }
+                wisp_noise_eval_batch(noise, m, xs, ys, zs, out + (k * ny + j) * nx + i0);
+            }
+    return WISP_STATUS_OK;
 }

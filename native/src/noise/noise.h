@@ -86,6 +86,15 @@ void noise_turbulence_batch(const noise_tables *t, wisp_noise_basis b, size_t n,
 void noise_basis_batch(const noise_tables *t, wisp_noise_basis b, size_t n, const float *x,
                        const float *y, const float *z, float *out);
 
+/* The grid form (noise_grid.c): the basis (f = WISP_FRACTAL_NONE), fBm or
+ * turbulence at the nx * ny * nz points origin + (float)i step on each axis
+ * (one multiply, one add, in float), out[(k ny + j) nx + i]; each value is
+ * bit-identical to the batch form's at that point.  f must be one of those
+ * three (not a rotated sum). */
+void noise_fractal_grid(const noise_tables *t, wisp_noise_basis b, wisp_noise_fractal f,
+                        const float origin[3], const float step[3], size_t nx, size_t ny,
+                        size_t nz, float octaves, float lacunarity, float gain, float *out);
+
 /* Rotated fractal sums (noise_rotated.c), the models' noise: as noise_fbm
  * and noise_turbulence (sum gain^i g(p_i), a fractional last octave
  * weighted by its fraction) except that each octave's point is the

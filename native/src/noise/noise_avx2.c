@@ -272,4 +272,125 @@ __attribute__((target("avx2"))) void noise_avx2_improved_fractal_batch(
         cx = nx, cy = ny, cz = nz;
     }
 }
+
+/* Scalar avx2_axis_of for one coordinate, broadcast: the same operations
+ * (floorf is vroundps's floor), with the cell index (int)floor & 255. */
+AVX2_INLINE avx2_axis avx2_axis_scalar(float c, int *cell)
+{
+    float fl = floorf(c), f = c - (fl + 0.0f);
+    *cell = (int)fl & 255;
+    avx2_axis r = {_mm256_set1_ps(fade_quintic(f)), _mm256_set1_ps(f * 2.0f),
+                   _mm256_set1_ps((f - 1.0f) * 2.0f)};
+    return r;
+}
+
+/* noise_fractal_grid for improved noise (noise_kernels.h).  Columns go in
+ * tiles of AVX2_GRID_TILE: the x parts of every octave (cell, fade, doubled
+ * offsets) are computed once per tile, the y and z parts once per row and
+ * octave, so a step computes only the gradients and lerps; the table reads
+ * are pipelined one step ahead as in noise_avx2_improved_fractal_batch. */
+#define AVX2_GRID_TILE 64
+__attribute__((target("avx2"))) void noise_avx2_improved_grid(
+    const noise_tables *t, int mode, const float origin[3], const float step[3], size_t nx,
+    size_t ny, size_t nz, int no, float frac, float lacunarity, float gain, float *out)
+{
+    const int count = mode == 0 ? 1 : no + (frac > 0.0f);
+    if (count > AVX2_MAX_OCTAVES || count == 0)
+        return; /* the caller does not send these here */
+    float freq[AVX2_MAX_OCTAVES], wt[AVX2_MAX_OCTAVES];
+    {
+        float amp = 1.0f, f = 1.0f;
+        for (int o = 0; o < count; o++) {
+            freq[o] = f;
+            wt[o] = o < no ? amp : frac * amp;
+            amp *= gain;
+            f *= lacunarity;
+        }
+    }
+    const __m256 absmask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+    const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+    /* the x parts of a tile, per octave and column */
+    int32_t cX[AVX2_MAX_OCTAVES][AVX2_GRID_TILE];
+    float cw[AVX2_MAX_OCTAVES][AVX2_GRID_TILE], ca[AVX2_MAX_OCTAVES][AVX2_GRID_TILE],
+        cb[AVX2_MAX_OCTAVES][AVX2_GRID_TILE];
+    for (size_t x0 = 0; x0 < nx; x0 += AVX2_GRID_TILE) {
+        const size_t tw = nx - x0 < AVX2_GRID_TILE ? nx - x0 : AVX2_GRID_TILE;
+        const int steps = (int)((tw + 7) / 8);
+        for (int s = 0; s < steps; s++) {
+            /* origin + (float)i step; lanes past the tile compute a point
+             * whose values are not stored */
+            __m256 fi = _mm256_add_ps(_mm256_set1_ps((float)(x0 + 8 * (size_t)s)), lane);
+            __m256 xs = _mm256_add_ps(_mm256_set1_ps(origin[0]),
+                                      _mm256_mul_ps(fi, _mm256_set1_ps(step[0])));
+            for (int o = 0; o < count; o++) {
+                __m256 px = mode == 0 ? xs : _mm256_mul_ps(xs, _mm256_set1_ps(freq[o]));
+                __m256 f;
+                __m256i X = _mm256_and_si256(avx2_floor_split(px, &f), _mm256_set1_epi32(255));
+                avx2_axis a = avx2_axis_of(px);
+                _mm256_storeu_si256((__m256i *)(void *)&cX[o][8 * s], X);
+                _mm256_storeu_ps(&cw[o][8 * s], a.w);
+                _mm256_storeu_ps(&ca[o][8 * s], a.a);
+                _mm256_storeu_ps(&cb[o][8 * s], a.b);
+            }
+        }
+        for (size_t k = 0; k < nz; k++) {
+            const float zk = origin[2] + (float)k * step[2];
+            for (size_t j = 0; j < ny; j++) {
+                const float yj = origin[1] + (float)j * step[1];
+                float *row = out + (k * ny + j) * nx + x0;
+                avx2_axis ya[AVX2_MAX_OCTAVES], za[AVX2_MAX_OCTAVES];
+                const uint16_t *h4[AVX2_MAX_OCTAVES];
+                for (int o = 0; o < count; o++) {
+                    const float f = mode == 0 ? 1.0f : freq[o];
+                    int Y, Z;
+                    ya[o] = avx2_axis_scalar(mode == 0 ? yj : yj * f, &Y);
+                    za[o] = avx2_axis_scalar(mode == 0 ? zk : zk * f, &Z);
+                    h4[o] = t->hash4 + ((size_t)Z << 9) + (size_t)Y;
+                }
+                float sum[AVX2_GRID_TILE];
+                uint16_t q[2][2][8];
+                /* the stream of steps, octave by octave, one ahead */
+                int o = 0, s = 0, kq = 0;
+#define AVX2_GRID_ROWS(O, S, Q)                                                             \
+    for (int l = 0; l < 8; l++) {                                                           \
+        const uint8_t *p_ = t->perm + cX[O][8 * (S) + l];                                   \
+        (Q)[0][l] = h4[O][p_[0]];                                                           \
+        (Q)[1][l] = h4[O][p_[1]];                                                           \
+    }
+                AVX2_GRID_ROWS(0, 0, q[0]);
+                for (;;) {
+                    int on = o, sn = s + 1;
+                    if (sn == steps)
+                        on = o + 1, sn = 0;
+                    const int more = on < count;
+                    if (more)
+                        AVX2_GRID_ROWS(on, sn, q[kq ^ 1]);
+                    avx2_axis xa = {_mm256_loadu_ps(&cw[o][8 * s]), _mm256_loadu_ps(&ca[o][8 * s]),
+                                    _mm256_loadu_ps(&cb[o][8 * s])};
+                    __m256 v = avx2_improved_parts(xa, ya[o], za[o], avx2_load_u16(q[kq][0]),
+                                                   avx2_load_u16(q[kq][1]));
+                    if (mode == 0) {
+                        _mm256_storeu_ps(&sum[8 * s], v);
+                    } else {
+                        if (mode == 2)
+                            v = _mm256_and_ps(v, absmask);
+                        __m256 acc = o == 0 ? _mm256_setzero_ps() : _mm256_loadu_ps(&sum[8 * s]);
+                        acc = _mm256_add_ps(acc, _mm256_mul_ps(_mm256_set1_ps(wt[o]), v));
+                        _mm256_storeu_ps(&sum[8 * s], acc);
+                    }
+                    if (!more)
+                        break;
+                    o = on, s = sn, kq ^= 1;
+                }
+#undef AVX2_GRID_ROWS
+                if (mode == 0) {
+                    memcpy(row, sum, tw * sizeof *row);
+                } else {
+                    for (size_t i = 0; i < tw; i++)
+                        row[i] = finite_or_max(sum[i]);
+                }
+            }
+        }
+    }
+}
 #endif

@@ -104,33 +104,46 @@ AVX2_INLINE __m256i avx2_cell(__m256 x, __m256 y, __m256 z, __m256i *zy)
     return X;
 }
 
-/* improved_core's float part on 8 wrapped lanes, given the corners'
- * gradient rows as hash4 entries zero-extended to 32 bits (qa for A: AA,
- * AA + 1, AB, AB + 1; qb for B): floor_split, fade_quintic, the eight gradient
- * dot products, the seven lerps and clamp_unit, in the scalar kernel's
- * order. */
+/* The per-axis parts of improved_core's float part: the fade weight of
+ * the fraction f and the doubled corner offsets 2 f and 2 (f - 1) (for
+ * avx2_grad). */
+typedef struct avx2_axis {
+    __m256 w, a, b;
+} avx2_axis;
+
+AVX2_INLINE avx2_axis avx2_axis_of(__m256 c)
+{
+    const __m256 two = _mm256_set1_ps(2.0f);
+    __m256 f;
+    (void)avx2_floor_split(c, &f);
+    avx2_axis r = {avx2_fade(f), _mm256_mul_ps(f, two),
+                   _mm256_mul_ps(_mm256_sub_ps(f, _mm256_set1_ps(1.0f)), two)};
+    return r;
+}
+
+/* improved_core's gradient dot products, seven lerps and clamp_unit, in
+ * the scalar kernel's order, from the axis parts and the corners' gradient
+ * rows as hash4 entries zero-extended to 32 bits (qa for A: AA, AA + 1,
+ * AB, AB + 1; qb for B). */
+AVX2_INLINE __m256 avx2_improved_parts(avx2_axis X, avx2_axis Y, avx2_axis Z, __m256i qa,
+                                       __m256i qb)
+{
+    __m256 n0 = avx2_lerp(
+        Y.w, avx2_lerp(X.w, avx2_grad(avx2_row(qa, 0), X.a, Y.a, Z.a), avx2_grad(avx2_row(qb, 0), X.b, Y.a, Z.a)),
+        avx2_lerp(X.w, avx2_grad(avx2_row(qa, 2), X.a, Y.b, Z.a), avx2_grad(avx2_row(qb, 2), X.b, Y.b, Z.a)));
+    __m256 n1 = avx2_lerp(
+        Y.w, avx2_lerp(X.w, avx2_grad(avx2_row(qa, 1), X.a, Y.a, Z.b), avx2_grad(avx2_row(qb, 1), X.b, Y.a, Z.b)),
+        avx2_lerp(X.w, avx2_grad(avx2_row(qa, 3), X.a, Y.b, Z.b), avx2_grad(avx2_row(qb, 3), X.b, Y.b, Z.b)));
+    __m256 n = avx2_lerp(Z.w, n0, n1);
+    /* clamp_unit, for the finite values the kernel produces */
+    return _mm256_min_ps(_mm256_max_ps(n, _mm256_set1_ps(-1.0f)), _mm256_set1_ps(1.0f));
+}
+
+/* improved_core's float part on 8 wrapped lanes, given the hash4 entries
+ * (see avx2_improved_parts). */
 AVX2_INLINE __m256 avx2_improved_rows(__m256 x, __m256 y, __m256 z, __m256i qa, __m256i qb)
 {
-    const __m256 one = _mm256_set1_ps(1.0f), two = _mm256_set1_ps(2.0f);
-    __m256 fx, fy, fz;
-    (void)avx2_floor_split(x, &fx);
-    (void)avx2_floor_split(y, &fy);
-    (void)avx2_floor_split(z, &fz);
-    __m256 u = avx2_fade(fx), v = avx2_fade(fy), w = avx2_fade(fz);
-    /* the corner offsets fx and fx - 1 (and so on), doubled for avx2_grad */
-    __m256 ax = _mm256_mul_ps(fx, two), ay = _mm256_mul_ps(fy, two), az = _mm256_mul_ps(fz, two);
-    __m256 bx = _mm256_mul_ps(_mm256_sub_ps(fx, one), two);
-    __m256 by = _mm256_mul_ps(_mm256_sub_ps(fy, one), two);
-    __m256 bz = _mm256_mul_ps(_mm256_sub_ps(fz, one), two);
-    __m256 n0 = avx2_lerp(
-        v, avx2_lerp(u, avx2_grad(avx2_row(qa, 0), ax, ay, az), avx2_grad(avx2_row(qb, 0), bx, ay, az)),
-        avx2_lerp(u, avx2_grad(avx2_row(qa, 2), ax, by, az), avx2_grad(avx2_row(qb, 2), bx, by, az)));
-    __m256 n1 = avx2_lerp(
-        v, avx2_lerp(u, avx2_grad(avx2_row(qa, 1), ax, ay, bz), avx2_grad(avx2_row(qb, 1), bx, ay, bz)),
-        avx2_lerp(u, avx2_grad(avx2_row(qa, 3), ax, by, bz), avx2_grad(avx2_row(qb, 3), bx, by, bz)));
-    __m256 n = avx2_lerp(w, n0, n1);
-    /* clamp_unit, for the finite values the kernel produces */
-    return _mm256_min_ps(_mm256_max_ps(n, _mm256_set1_ps(-1.0f)), one);
+    return avx2_improved_parts(avx2_axis_of(x), avx2_axis_of(y), avx2_axis_of(z), qa, qb);
 }
 
 /* improved_core on 8 wrapped lanes, the table reads as gathers: the pair

@@ -269,6 +269,13 @@ float noise_avx2_improved_fractal1(const noise_tables *t, int absval, float x, f
 void noise_avx2_improved_fractal_batch(const noise_tables *t, int absval, size_t n,
                                        const float *x, const float *y, const float *z, int no,
                                        float frac, float lacunarity, float gain, float *out);
+/* noise_fractal_grid's improved noise (mode 0 the basis, 1 fBm, 2
+ * turbulence) for at most 32 octaves, on a box whose every coordinate
+ * times every octave's frequency lies within (-2^24, 2^24), so nothing
+ * needs wrap_coord (noise_grid.c checks). */
+void noise_avx2_improved_grid(const noise_tables *t, int mode, const float origin[3],
+                              const float step[3], size_t nx, size_t ny, size_t nz, int no,
+                              float frac, float lacunarity, float gain, float *out);
 
 /* noise_avx512.c: the same for improved noise on AVX-512 F+BW+VBMI (16
  * lanes; fractal1 for at most 16 octaves) and AVX-512VL (fractal1_vl: 8
