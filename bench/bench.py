@@ -229,7 +229,9 @@ def sec_noise(args, out):
     first = res[vs[0]]
     out.append("%d points, the same for every library, in two layouts: *random* (uniform in "
                "[-64, 64)^3) and *ray* (%d samples 0.05 apart along each of %d random rays, as a "
-               "ray marcher asks).  Batch = `wisp_noise_eval_batch` on chunks of %d points.  "
+               "ray marcher asks).  Batch = `wisp_noise_eval_batch` on chunks of %d points; grid = "
+               "`wisp_noise_eval_grid` on a 64x32x32 box at step 0.05 (its own points, the same in "
+               "both layouts).  "
                "6 octaves, lacunarity 2, gain 0.5.  Thread CPU time, median of %d runs.  libnoise "
                "uses QUALITY_BEST (quintic fade, as improved Perlin); its turbulence analogue is "
                "Billow (a sum of |noise|).\n"

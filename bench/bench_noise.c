@@ -47,6 +47,8 @@ typedef struct points {
 
 typedef struct bench {
     points p;
+    size_t grid[3]; /* the grid kernels' box: grid[0] grid[1] grid[2] = p.n points */
+    float *grid_out;
     wisp_noise *wn[6]; /* improved/lattice x none/fbm/turbulence */
     libnoise_peer *ln;
 } bench;
@@ -112,6 +114,17 @@ static double k_wisp_batch(const bench *b, int which)
     return s;
 }
 
+/* wisp, the p.n points of a box from (-1.3, 2.1, 5.7) at step 0.05 (a
+ * ray marcher's step) in one wisp_noise_eval_grid call; not the layout's
+ * points: the same figure in both layouts. */
+static double k_wisp_grid(const bench *b, int which)
+{
+    static const float origin[3] = {-1.3f, 2.1f, 5.7f}, step[3] = {0.05f, 0.05f, 0.05f};
+    wisp_noise_eval_grid(b->wn[which], origin, step, b->grid[0], b->grid[1], b->grid[2],
+                         b->grid_out);
+    return (double)b->grid_out[0] + (double)b->grid_out[b->p.n - 1];
+}
+
 static double k_stb(const bench *b, int which)
 {
     double s = 0.0;
@@ -145,7 +158,7 @@ static double k_libnoise(const bench *b, int which)
 
 /* Kernel indices used by the ratios below. */
 enum {
-    K_IMP_S, K_IMP_B, K_FBM_S, K_FBM_B, K_TURB_S, K_TURB_B,
+    K_IMP_S, K_IMP_B, K_IMP_G, K_FBM_S, K_FBM_B, K_FBM_G, K_TURB_S, K_TURB_B,
     K_LAT_S, K_LAT_B, K_LFBM_S, K_LFBM_B, K_LTURB_S, K_LTURB_B,
     K_STB_NOISE, K_STB_FBM, K_STB_TURB,
     K_LN_PERLIN1, K_LN_PERLIN6, K_LN_BILLOW6,
@@ -155,8 +168,11 @@ enum {
 static kernel kernels[K_COUNT] = {
     [K_IMP_S] = {"improved Perlin", "wisp single", k_wisp_single, 0, 0, {0}, 0},
     [K_IMP_B] = {"improved Perlin", "wisp batch", k_wisp_batch, 0, 0, {0}, 0},
+    [K_IMP_G] = {"improved Perlin", "wisp grid (box at step 0.05)", k_wisp_grid, 0, 0, {0}, 0},
     [K_FBM_S] = {"fBm 6 oct (improved)", "wisp single", k_wisp_single, 1, 0, {0}, 0},
     [K_FBM_B] = {"fBm 6 oct (improved)", "wisp batch", k_wisp_batch, 1, 0, {0}, 0},
+    [K_FBM_G] = {"fBm 6 oct (improved)", "wisp grid (box at step 0.05)", k_wisp_grid, 1, 0, {0},
+                 0},
     [K_TURB_S] = {"turbulence 6 oct (improved)", "wisp single", k_wisp_single, 2, 0, {0}, 0},
     [K_TURB_B] = {"turbulence 6 oct (improved)", "wisp batch", k_wisp_batch, 2, 0, {0}, 0},
     [K_LAT_S] = {"lattice (Ebert 64^3)", "wisp single", k_wisp_single, 3, 0, {0}, 0},
@@ -240,7 +256,14 @@ int main(int argc, char **argv)
     b.p.x = malloc(b.p.n * sizeof(float));
     b.p.y = malloc(b.p.n * sizeof(float));
     b.p.z = malloc(b.p.n * sizeof(float));
-    if (!b.p.x || !b.p.y || !b.p.z) {
+    /* 64 x 32 x k when the points allow, else one row */
+    if (b.p.n % 2048 == 0) {
+        b.grid[0] = 64, b.grid[1] = 32, b.grid[2] = b.p.n / 2048;
+    } else {
+        b.grid[0] = b.p.n, b.grid[1] = 1, b.grid[2] = 1;
+    }
+    b.grid_out = malloc(b.p.n * sizeof(float));
+    if (!b.p.x || !b.p.y || !b.p.z || !b.grid_out) {
         fprintf(stderr, "bench_noise: out of memory\n");
         return 1;
     }
@@ -327,5 +350,6 @@ int main(int argc, char **argv)
     free(b.p.x);
     free(b.p.y);
     free(b.p.z);
+    free(b.grid_out);
     return 0;
 }

@@ -23,6 +23,7 @@ packages=(
   python3 python3-numpy python3-pytest python3-openvdb  # the ctypes binding and its tests
   blender                            # the add-on's tests in real Blender 3.4
   libstb-dev libnoise-dev            # noise benchmark peers
+  linux-perf                         # profiling the noise kernels (perf record -e cpu-clock; VMs may lack hardware counters)
   python3-venv                       # the virtual environment for PyPI's bpy (bpy_venv below)
   libx11-6 libxi6 libxfixes3 libxrender1 libxkbcommon0  # bpy's __init__.so links these (readelf NEEDED)
   libegl1 libgl1 libgl1-mesa-dri     # bpy loads EGL/GL at run time: EEVEE on Mesa's software GL
