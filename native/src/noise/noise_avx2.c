@@ -1,10 +1,10 @@
 /* noise_avx2.c: layer 1, the AVX2 batch kernels (noise_kernels.h): improved
  * noise's intrinsics kernel (noise_avx2_inline.h) over arrays of points,
- * over a single point's octaves and over whole fractal sums, and the portable cores of
- * Perlin 1985 and the lattice compiled for AVX2, which GCC vectorises.
- * Every function carries target("avx2") (no FMA: the bits stay the portable
- * C's), so the file builds for any x86-64 and the dispatch calls it only
- * where the CPU has AVX2. */
+ * over a single point's octaves, over whole fractal sums and over a grid,
+ * and the portable cores of Perlin 1985 and the lattice compiled for AVX2,
+ * which GCC vectorises.  Every function carries target("avx2") (no FMA: the
+ * bits stay the portable C's), so the file builds for any x86-64 and the
+ * dispatch calls it only where the CPU has AVX2. */
 #include "noise_kernels.h"
 
 #if NOISE_HAVE_AVX2

@@ -6,9 +6,9 @@
  * extensions.
  *
  * The kernel performs improved_core_g's float operations again, on 16
- * lanes, with no gathers: the 256
- * bytes of perm sit in four registers and vpermi2b looks up 64 bytes at a
- * time (two 128-byte halves, picked by bit 7 of the index).  Each 32-bit lane
+ * lanes, with no gathers: the 256 bytes of perm sit in four registers and
+ * vpermi2b looks up 64 bytes at a time (two 128-byte halves, picked by bit
+ * 7 of the index).  Each 32-bit lane
  * carries four byte indices, so a point's 14 reads cost 4 lookups:
  * [X, X+1], then [A, A+1, B, B+1], then [AA, AA+1, AB, AB+1] and
  * [BA, BA+1, BB, BB+1], with the additions done bytewise.  Bytewise sums
