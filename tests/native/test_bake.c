@@ -139,11 +139,14 @@ static void test_cancel(void)
 {
     wisp_volume *v = gas();
     CHECK_OK(ctx, wisp_context_set_threads(ctx, 2));
-    progress_log log = {pthread_self(), 0, 0, 0, 3, 0.0};
+    /* Cancelled at the second report: the first between rows, or, when
+     * the other thread took every row while thread 0 (the reporter) was
+     * descheduled, the closing done = 1 (which also cancels). */
+    progress_log log = {pthread_self(), 0, 0, 0, 2, 0.0};
     wisp_grid *g = (wisp_grid *)&log; /* must be reset to NULL */
     CHECK(wisp_bake(v, 64, 64, 64, 0, on_progress, &log, &g) == WISP_STATUS_CANCELLED);
     CHECK(g == NULL);
-    CHECK(log.calls == 3 && log.wrong_thread == 0);
+    CHECK(log.calls == 2 && log.wrong_thread == 0);
     CHECK(strstr(wisp_context_last_error(ctx), "cancel"));
     /* Into a buffer: no half grid is left, the buffer is zeros. */
     float *buf = malloc(64 * 64 * 64 * sizeof(float));
