@@ -864,8 +864,8 @@ WISP_API wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name,
  * light, each channel >= 0. */
 WISP_API wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
                                                const double ambient[3]);
-/* Image size (1..65536 each) and samples per pixel (1..65536). */
-WISP_API wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp);
+/* Image size in pixels (1..65536 each) and samples per pixel (1..65536). */
+WISP_API wisp_status wisp_scene_set_image(wisp_scene *scene, size_t width, size_t height, int spp);
 /* The integrator (EXACT, POV37 or PATH); the same field as
  * wisp_march_desc.integrator, the last call wins. */
 WISP_API wisp_status wisp_scene_set_integrator(wisp_scene *scene, wisp_integrator integrator);

@@ -311,7 +311,7 @@ _SIGNATURES = {
     "wisp_scene_set_lights": (ST, [SCENE_P, POINTER(LightDesc_t), c_size_t]),
     "wisp_scene_add_volume": (ST, [SCENE_P, c_char_p, VOLUME_P, POINTER(OpticsDesc_t)]),
     "wisp_scene_set_background": (ST, [SCENE_P, D3, D3]),
-    "wisp_scene_set_image": (ST, [SCENE_P, c_int, c_int, c_int]),
+    "wisp_scene_set_image": (ST, [SCENE_P, c_size_t, c_size_t, c_int]),
     "wisp_scene_set_integrator": (ST, [SCENE_P, c_int]),
     "wisp_scene_set_view": (ST, [SCENE_P, c_double, c_int]),
     "wisp_march_desc_default": (None, [POINTER(MarchDesc_t)]),

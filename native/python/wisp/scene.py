@@ -151,6 +151,8 @@ class Scene(Handle):
         _lib.lib().wisp_scene_set_background(self, _color(color), _color(ambient))
 
     def set_image(self, width, height, spp=1):
+        if int(width) < 0 or int(height) < 0:
+            raise ValueError(f"set_image: {width} x {height} pixels: a size is not negative")
         _lib.lib().wisp_scene_set_image(self, int(width), int(height), int(spp))
 
     def set_integrator(self, integrator):

@@ -223,7 +223,7 @@ wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
     return scene_build_background(scene, color, ambient);
 }
 
-wisp_status wisp_scene_set_image(wisp_scene *scene, int width, int height, int spp)
+wisp_status wisp_scene_set_image(wisp_scene *scene, size_t width, size_t height, int spp)
 {
     return scene_build_image(scene, width, height, spp);
 }

@@ -381,7 +381,7 @@ wisp_status scene_build_background(wisp_scene *s, const double color[3], const d
     return WISP_STATUS_OK;
 }
 
-wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp)
+wisp_status scene_build_image(wisp_scene *s, size_t width, size_t height, int spp)
 {
     static const char *call = "wisp_scene_set_image";
     wisp_status st = scene_build_check(s, call);
@@ -389,10 +389,10 @@ wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp)
         return st;
     if (width < 1 || height < 1 || width > 65536 || height > 65536 || spp < 1 || spp > 65536)
         return wisp_fail(s->ctx, WISP_STATUS_INVALID_ARGUMENT,
-                         "%s: %d x %d pixels and %d samples: each must be 1..65536", call, width,
+                         "%s: %zu x %zu pixels and %d samples: each must be 1..65536", call, width,
                          height, spp);
-    s->width = width;
-    s->height = height;
+    s->width = (int)width;
+    s->height = (int)height;
     s->spp = spp;
     return WISP_STATUS_OK;
 }

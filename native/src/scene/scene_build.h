@@ -28,7 +28,7 @@ wisp_status scene_build_lights(wisp_scene *s, const wisp_light_desc *lights, siz
 wisp_status scene_build_add_volume(wisp_scene *s, const char *name, wisp_volume *volume,
                                    const wisp_optics_desc *optics);
 wisp_status scene_build_background(wisp_scene *s, const double color[3], const double ambient[3]);
-wisp_status scene_build_image(wisp_scene *s, int width, int height, int spp);
+wisp_status scene_build_image(wisp_scene *s, size_t width, size_t height, int spp);
 wisp_status scene_build_integrator(wisp_scene *s, wisp_integrator integrator);
 wisp_status scene_build_commit(wisp_scene *s);
 
