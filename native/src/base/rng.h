@@ -12,8 +12,14 @@
 
 #include <stdint.h>
 
+/* Most values a stream can be given (rng_give). */
+#define RNG_GIVEN 4
+
 typedef struct rng_stream {
     uint64_t state;
+    /* values handed out before the generator's own, last first (rng_give) */
+    uint32_t given[RNG_GIVEN];
+    int given_n;
 } rng_stream;
 
 static inline uint64_t rng_mix64(uint64_t z)
@@ -28,12 +34,25 @@ static inline rng_stream rng_stream_at(uint32_t i, uint32_t j, uint32_t s, uint3
 {
     uint64_t k = rng_mix64(((uint64_t)i << 32 | j) ^ 0x9e3779b97f4a7c15ull);
     k = rng_mix64(k ^ ((uint64_t)s << 32 | tag));
-    rng_stream r = {rng_mix64(k ^ seed)};
+    rng_stream r = {rng_mix64(k ^ seed), {0}, 0};
     return r;
+}
+
+/* Makes the next n (<= RNG_GIVEN) draws of r return u[0], ..., u[n - 1]
+ * (a low-discrepancy point's coordinates, sobol.h) before its generator
+ * goes on; values still pending are dropped.  A stream never given values
+ * draws what it always did. */
+static inline void rng_give(rng_stream *r, const uint32_t *u, int n)
+{
+    for (int k = 0; k < n; k++)
+        r->given[k] = u[n - 1 - k];
+    r->given_n = n;
 }
 
 static inline uint32_t rng_u32(rng_stream *r)
 {
+    if (r->given_n)
+        return r->given[--r->given_n];
     uint64_t old = r->state;
     r->state = old * 6364136223846793005ull + 1442695040888963407ull;
     uint32_t x = (uint32_t)(((old >> 18) ^ old) >> 27);

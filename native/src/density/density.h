@@ -72,6 +72,9 @@ typedef struct density_model {
     /* Optional conservative upper bound of the density over a box at time t
      * (for empty-space skipping); NULL means unknown (use sampling). */
     float (*max_density)(const wisp_volume *v, aabb box, float t);
+    /* Optional conservative lower bound of the density over a box at time t
+     * (the path integrator's residual ratio tracking); NULL means 0. */
+    float (*min_density)(const wisp_volume *v, aabb box, float t);
 } density_model;
 
 /* All models, in the order wisp_model_name() lists them. */

@@ -40,6 +40,20 @@ static float uniform_max(const wisp_volume *v, aabb box, float t)
     return density_param(v, U_DENSITY);
 }
 
+/* The density where box lies wholly inside the bounding shape, else 0:
+ * both shapes are convex, so a box whose corners are inside is inside. */
+static float uniform_min(const wisp_volume *v, aabb box, float t)
+{
+    (void)t;
+    for (int c = 0; c < 8; c++) {
+        vec3 p = v3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y,
+                    c & 4 ? box.max.z : box.min.z);
+        if (!shape_bounds_inside(v->bounds_shape, v->bounds, p))
+            return 0.0f;
+    }
+    return density_param(v, U_DENSITY);
+}
+
 const density_model density_uniform_model = {
     .name = "uniform",
     .help = "constant density inside the bounds, for analytic tests",
@@ -50,4 +64,5 @@ const density_model density_uniform_model = {
     .density = uniform_density,
     .density_batch = density_batch_by_points,
     .max_density = uniform_max,
+    .min_density = uniform_min,
 };

@@ -5,6 +5,9 @@
 #include <math.h>
 #include <stdlib.h>
 
+/* The floor's margin below the smallest density (march_majorant_build). */
+#define MAJORANT_FLOOR_SHRINK 0.9999f
+
 static void majorant_dims(march_majorant *m, aabb box)
 {
     vec3 size = v3_sub(box.max, box.min);
@@ -29,6 +32,31 @@ static void node_range(float lo, float hi, int n, int *i0, int *i1)
     *i1 = b < 0.0f ? 0 : b > (float)(n - 1) ? n - 1 : (int)b;
 }
 
+/* The smallest value a trilinear cache read at a point of box can give:
+ * the smallest node it can touch, or 0 where a half-open grid reads 0 (at
+ * or beyond its last node). */
+static float cache_floor(const march_cache *c, aabb box)
+{
+    float lo[3] = {(box.min.x - c->origin.x) * c->inv_h.x, (box.min.y - c->origin.y) * c->inv_h.y,
+                   (box.min.z - c->origin.z) * c->inv_h.z};
+    float hi[3] = {(box.max.x - c->origin.x) * c->inv_h.x, (box.max.y - c->origin.y) * c->inv_h.y,
+                   (box.max.z - c->origin.z) * c->inv_h.z};
+    int r0[3], r1[3];
+    for (int a = 0; a < 3; a++) {
+        if (c->half_open && !(lo[a] >= 0.0f && hi[a] < (float)(c->n[a] - 1)))
+            return 0.0f;
+        node_range(lo[a], hi[a], c->n[a], &r0[a], &r1[a]);
+    }
+    float low = INFINITY;
+    for (int z = r0[2]; z <= r1[2]; z++)
+        for (int y = r0[1]; y <= r1[1]; y++) {
+            const float *row = c->node + ((size_t)z * (size_t)c->n[1] + (size_t)y) * (size_t)c->n[0];
+            for (int x = r0[0]; x <= r1[0]; x++)
+                low = row[x] < low ? row[x] : low;
+        }
+    return low;
+}
+
 int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_cache *c, aabb box,
                          float scale, float t)
 {
@@ -36,7 +64,8 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
     m->scale = scale;
     size_t cells = (size_t)m->n[0] * (size_t)m->n[1] * (size_t)m->n[2];
     m->cell = malloc(cells * sizeof *m->cell);
-    if (!m->cell)
+    m->floor = malloc(cells * sizeof *m->floor);
+    if (!m->cell || !m->floor)
         return 0;
     vec3 size = v3_sub(box.max, box.min);
     vec3 h = v3(size.x / (float)m->n[0], size.y / (float)m->n[1], size.z / (float)m->n[2]);
@@ -50,7 +79,11 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                 cb.min = v3_sub(v3(box.min.x + h.x * (float)i, box.min.y + h.y * (float)j,
                                    box.min.z + h.z * (float)k), margin);
                 cb.max = v3_add(v3_add(cb.min, h), v3_scale(margin, 2.0f));
-                float bound;
+                /* reads are clamped into the box (march_density), so the
+                 * lower bound is over the cell's part of the box */
+                aabb in = {v3(fmaxf(cb.min.x, box.min.x), fmaxf(cb.min.y, box.min.y), fmaxf(cb.min.z, box.min.z)),
+                           v3(fminf(cb.max.x, box.max.x), fminf(cb.max.y, box.max.y), fminf(cb.max.z, box.max.z))};
+                float bound, low = 0.0f;
                 if (c && c->node) {
                     int x0, x1, y0, y1, z0, z1;
                     node_range((cb.min.x - c->origin.x) * c->inv_h.x, (cb.max.x - c->origin.x) * c->inv_h.x,
@@ -66,36 +99,62 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                             for (int x = x0; x <= x1; x++)
                                 bound = row[x] > bound ? row[x] : bound;
                         }
+                    low = cache_floor(c, in);
                 } else {
                     bound = v->model->max_density(v, cb, t);
+                    if (v->model->min_density)
+                        low = v->model->min_density(v, in, t);
                 }
                 /* march_density clamps what it reads to [0, 1e20] */
                 bound = bound > 0.0f ? (bound < 1e20f ? bound : 1e20f) : 0.0f;
-                m->cell[((size_t)k * (size_t)m->n[1] + (size_t)j) * (size_t)m->n[0] + (size_t)i] = bound;
+                /* a hair under the bound, so that the residual's rate
+                 * stays above 0 where rounding in a trilinear read could
+                 * dip below the smallest node */
+                low = low > 0.0f && low < 1e20f ? low * MAJORANT_FLOOR_SHRINK : 0.0f;
+                low = low < bound ? low : bound;
+                size_t at = ((size_t)k * (size_t)m->n[1] + (size_t)j) * (size_t)m->n[0] + (size_t)i;
+                m->cell[at] = bound;
+                m->floor[at] = low;
             }
+    /* a grid of equal cells (a uniform volume) is walked as one cell */
+    int same = 1;
+    for (size_t q = 1; q < cells && same; q++)
+        same = m->cell[q] == m->cell[0] && m->floor[q] == m->floor[0];
+    if (same && cells > 1) {
+        m->n[0] = m->n[1] = m->n[2] = 1;
+        m->inv_cell = v3(size.x > 0.0f ? 1.0f / size.x : 0.0f, size.y > 0.0f ? 1.0f / size.y : 0.0f,
+                         size.z > 0.0f ? 1.0f / size.z : 0.0f);
+    }
     return 1;
 }
 
 void march_majorant_release(march_majorant *m)
 {
     free(m->cell);
-    m->cell = NULL;
+    free(m->floor);
+    m->cell = m->floor = NULL;
 }
 
-int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
-                        float *s, float *mu)
+/* A walk along the cells a ray crosses (Amanatides and Woo 1987). */
+typedef struct cell_walk {
+    int idx[3], step[3];
+    float next[3], delta[3];
+    float t, b;
+    int guard;
+} cell_walk;
+
+/* Starts the walk of o + s d over (s0, s1) clipped to the box; 0 when the
+ * ray misses it. */
+static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, cell_walk *w)
 {
     float a, b;
     if (!aabb_intersect(m->box, o, d, s0, s1, &a, &b) || !(b > a))
         return 0;
-    float tau = -logf(1.0f - rng_01(r)); /* optical depth to the collision */
     /* the cell of the entry point (its middle with the next boundary would
      * do as well: any point strictly inside the first cell) */
     float pa[3] = {o.x + d.x * a, o.y + d.y * a, o.z + d.z * a};
     float dd[3] = {d.x, d.y, d.z}, lo[3] = {m->box.min.x, m->box.min.y, m->box.min.z};
     float inv[3] = {m->inv_cell.x, m->inv_cell.y, m->inv_cell.z};
-    int idx[3], step[3];
-    float next[3], delta[3];
     for (int ax = 0; ax < 3; ax++) {
         float u = (pa[ax] - lo[ax]) * inv[ax];
         int i = (int)floorf(u);
@@ -103,46 +162,137 @@ int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float
         /* a ray entering on a face belongs to the cell it goes into */
         if (dd[ax] < 0.0f && u == (float)i && i > 0)
             i--;
-        idx[ax] = i;
+        w->idx[ax] = i;
         if (dd[ax] > 0.0f && inv[ax] > 0.0f) {
-            step[ax] = 1;
-            next[ax] = a + (lo[ax] + (float)(i + 1) / inv[ax] - pa[ax]) / dd[ax];
-            delta[ax] = 1.0f / (inv[ax] * dd[ax]);
+            w->step[ax] = 1;
+            w->next[ax] = a + (lo[ax] + (float)(i + 1) / inv[ax] - pa[ax]) / dd[ax];
+            w->delta[ax] = 1.0f / (inv[ax] * dd[ax]);
         } else if (dd[ax] < 0.0f && inv[ax] > 0.0f) {
-            step[ax] = -1;
-            next[ax] = a + (lo[ax] + (float)i / inv[ax] - pa[ax]) / dd[ax];
-            delta[ax] = -1.0f / (inv[ax] * dd[ax]);
+            w->step[ax] = -1;
+            w->next[ax] = a + (lo[ax] + (float)i / inv[ax] - pa[ax]) / dd[ax];
+            w->delta[ax] = -1.0f / (inv[ax] * dd[ax]);
         } else {
-            step[ax] = 0;
-            next[ax] = INFINITY;
-            delta[ax] = INFINITY;
+            w->step[ax] = 0;
+            w->next[ax] = INFINITY;
+            w->delta[ax] = INFINITY;
         }
     }
-    float t = a;
-    int guard = m->n[0] + m->n[1] + m->n[2] + 3;
-    while (t < b && guard-- > 0) {
-        int ax = next[0] < next[1] ? (next[0] < next[2] ? 0 : 2) : (next[1] < next[2] ? 1 : 2);
-        float t1 = fminf(next[ax], b);
-        if (t1 < t)
-            t1 = t;
-        float m_c = m->scale *
-                    m->cell[((size_t)idx[2] * (size_t)m->n[1] + (size_t)idx[1]) * (size_t)m->n[0] + (size_t)idx[0]];
+    w->t = a;
+    w->b = b;
+    w->guard = m->n[0] + m->n[1] + m->n[2] + 3;
+    return 1;
+}
+
+/* The next cell's span (t0, t1) and index; 0 when the walk is over. */
+static int walk_cell(const march_majorant *m, cell_walk *w, float *t0, float *t1, size_t *cell)
+{
+    if (!(w->t < w->b) || w->guard-- <= 0)
+        return 0;
+    int ax = w->next[0] < w->next[1] ? (w->next[0] < w->next[2] ? 0 : 2) : (w->next[1] < w->next[2] ? 1 : 2);
+    float e = w->next[ax] < w->b ? w->next[ax] : w->b;
+    if (e < w->t)
+        e = w->t;
+    *t0 = w->t;
+    *t1 = e;
+    *cell = ((size_t)w->idx[2] * (size_t)m->n[1] + (size_t)w->idx[1]) * (size_t)m->n[0] + (size_t)w->idx[0];
+    w->t = e;
+    if (w->t >= w->b)
+        return 1; /* this cell is the last */
+    w->idx[ax] += w->step[ax];
+    if (w->idx[ax] < 0 || w->idx[ax] >= m->n[ax])
+        w->b = w->t; /* left the grid: this cell is the last */
+    w->next[ax] += w->delta[ax];
+    return 1;
+}
+
+int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
+                        float *s, float *mu)
+{
+    cell_walk w;
+    if (!walk_start(m, o, d, s0, s1, &w))
+        return 0;
+    float tau = -logf(1.0f - rng_01(r)); /* optical depth to the collision */
+    float t0, t1;
+    size_t c;
+    while (walk_cell(m, &w, &t0, &t1, &c)) {
+        float m_c = m->scale * m->cell[c];
         if (m_c > 0.0f) {
             float need = tau / m_c;
-            if (t + need < t1) {
-                *s = t + need;
+            if (t0 + need < t1) {
+                *s = t0 + need;
                 *mu = m_c;
                 return 1;
             }
-            tau -= m_c * (t1 - t);
+            tau -= m_c * (t1 - t0);
         }
-        t = t1;
-        if (t >= b)
-            break;
-        idx[ax] += step[ax];
-        if (idx[ax] < 0 || idx[ax] >= m->n[ax])
-            break;
-        next[ax] += delta[ax];
     }
     return 0;
+}
+
+static float vmax3(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
+
+/* Russian roulette on the transmittance exp(-sigma D) P once its largest
+ * channel is below MARCH_RR_TRANSMITTANCE: 0 when it ends the estimate,
+ * else 1 with P divided by the survival probability. */
+static int roulette(vec3 *P, vec3 sigma, float D, rng_stream *r)
+{
+    vec3 T = v3(P->x * expf(-sigma.x * D), P->y * expf(-sigma.y * D), P->z * expf(-sigma.z * D));
+    if (!(vmax3(T) < MARCH_RR_TRANSMITTANCE))
+        return 1;
+    if (rng_01(r) < MARCH_RR_KILL)
+        return 0;
+    *P = v3_scale(*P, 1.0f / (1.0f - MARCH_RR_KILL));
+    return 1;
+}
+
+/* The floor depth beyond which exp(-sigma D) P may have fallen below the
+ * roulette's threshold: its largest channel is at least
+ * exp(-max sigma D) max P. */
+static float roulette_depth(vec3 P, float smax)
+{
+    float p = vmax3(P);
+    return p > MARCH_RR_TRANSMITTANCE && smax > 0.0f ? logf(p / MARCH_RR_TRANSMITTANCE) / smax : 0.0f;
+}
+
+int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, vec3 sigma,
+                                 rng_stream *r, march_density_at density, void *user, vec3 *T)
+{
+    cell_walk w;
+    if (!walk_start(m, o, d, s0, s1, &w))
+        return 1;
+    vec3 P = *T;
+    float D = 0.0f, smax = vmax3(sigma), trig = roulette_depth(P, smax);
+    float tau = -logf(1.0f - rng_01(r)), t0, t1;
+    size_t c;
+    while (walk_cell(m, &w, &t0, &t1, &c)) {
+        float fl = m->floor[c], mr = m->scale * (m->cell[c] - fl);
+        if (mr > 0.0f) {
+            float t = t0;
+            while (t + tau / mr < t1) {
+                t += tau / mr;
+                float st = density(user, t) - fl;
+                P = v3(P.x * fmaxf(0.0f, 1.0f - sigma.x * st / mr), P.y * fmaxf(0.0f, 1.0f - sigma.y * st / mr),
+                       P.z * fmaxf(0.0f, 1.0f - sigma.z * st / mr));
+                if (!(vmax3(P) > 0.0f) || !roulette(&P, sigma, D + fl * (t - t0), r)) {
+                    *T = v3(0, 0, 0);
+                    return 0;
+                }
+                trig = roulette_depth(P, smax);
+                tau = -logf(1.0f - rng_01(r));
+            }
+            tau -= mr * (t1 - t);
+        }
+        D += fl * (t1 - t0);
+        if (D >= trig) {
+            if (!roulette(&P, sigma, D, r)) {
+                *T = v3(0, 0, 0);
+                return 0;
+            }
+            trig = roulette_depth(P, smax);
+            if (trig <= D)
+                trig = D; /* a chromatic estimate near the threshold: looked at again at each cell */
+        }
+    }
+    *T = v3(P.x * expf(-sigma.x * D), P.y * expf(-sigma.y * D), P.z * expf(-sigma.z * D));
+    return 1;
 }

@@ -11,7 +11,8 @@
  * 1987), as pbrt-v4's majorant grid does.  The bound comes from the
  * density cache when the volume has one (the largest node a trilinear
  * read in the cell can touch: exact for the cache), else from the model's
- * conservative max_density hook (density.h). */
+ * conservative max_density hook (density.h); the lower bound likewise
+ * from the smallest node, or the model's min_density hook. */
 #ifndef WISP_MARCH_MAJORANT_H
 #define WISP_MARCH_MAJORANT_H
 
@@ -26,6 +27,7 @@
 
 typedef struct march_majorant {
     float *cell;    /* n[0] n[1] n[2] density bounds, x fastest; NULL: not built */
+    float *floor;   /* the same cells' lower bounds (0 where unknown) */
     int n[3];
     aabb box;       /* the volume's bounds, in its own frame */
     vec3 inv_cell;  /* cells per metre per axis */
@@ -48,5 +50,32 @@ void march_majorant_release(march_majorant *m);
  * frame, march_volume_ray, keeps the world parameter). */
 int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
                         float *s, float *mu);
+
+/* Russian roulette of a transmittance estimate: once its largest channel
+ * is below MARCH_RR_TRANSMITTANCE it survives with probability
+ * 1 - MARCH_RR_KILL and is divided by that, so a nearly opaque shadow ray
+ * costs a few more collisions instead of every one to the light, and no
+ * survivor is boosted by more than 4x at a time (light tails; pbrt-v4
+ * does the same). */
+#define MARCH_RR_TRANSMITTANCE 0.05f
+#define MARCH_RR_KILL 0.75f
+
+/* The density at world parameter s of the ray being tracked. */
+typedef float (*march_density_at)(void *user, float s);
+
+/* Multiplies *T by an unbiased estimate of the transmittance along o + s d
+ * over (s0, s1) of a volume of extinction sigma per unit density (a colour)
+ * whose densities density() reads: residual ratio tracking (Novak et al.
+ * 2014, "Residual Ratio Tracking for Estimating Attenuation in
+ * Participating Media").  The density splits into each cell's floor, a
+ * control whose optical depth is summed exactly, and the residual above
+ * it, tracked by collisions against the rate scale * (bound - floor):
+ *   T = exp(-sigma * floor depth) * prod (1 - sigma (density - floor) / mu).
+ * In a cell whose density is known exactly (a uniform volume) the residual's
+ * rate is nearly 0 and the transmittance is exact without collisions; with
+ * a floor of 0 it is ratio tracking.  Roulette as above, on the running
+ * estimate.  Returns 0 (and *T = 0) when the estimate ended at 0. */
+int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, vec3 sigma,
+                                 rng_stream *r, march_density_at density, void *user, vec3 *T);
 
 #endif

@@ -104,7 +104,7 @@ static wisp_status grid_trace(march_ctx *mc, march_scratch *scratch, int nthread
                     float z = 1.0f - 2.0f * rng_01(&r), phi = 6.28318531f * rng_01(&r);
                     float rr = sqrtf(fmaxf(0.0f, 1.0f - z * z));
                     vec3 d = v3(rr * cosf(phi), rr * sinf(phi), z);
-                    vec3 L = march_path(mc, sc, p, d, &r, 0);
+                    vec3 L = march_path(mc, sc, p, d, &r, 0, NULL);
                     if (isfinite(L.x) && isfinite(L.y) && isfinite(L.z)) {
                         sum = v3_add(sum, L);
                         /* L_s arrives from d: the light travels along -d,

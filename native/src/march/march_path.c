@@ -13,14 +13,6 @@
 /* Bounces before Russian roulette may end a path: the first few carry
  * most of a cloud's light and are always followed. */
 #define PATH_RR_BOUNCES 3
-/* Ratio tracking plays Russian roulette once the transmittance's largest
- * channel is below PATH_RR_TRANSMITTANCE: it survives with probability
- * 1 - PATH_RR_KILL and is divided by that, so a nearly opaque shadow ray
- * costs a few more collisions instead of every one to the light, and no
- * survivor is boosted by more than 4x at a time (light tails; pbrt-v4
- * does the same). */
-#define PATH_RR_TRANSMITTANCE 0.05f
-#define PATH_RR_KILL 0.75f
 
 static float vmax(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
 
@@ -54,9 +46,26 @@ static float density_at(const march_ctx *mc, march_scratch *sc, const march_volu
     return d;
 }
 
+/* A density read on a shadow ray (march_majorant_transmittance). */
+typedef struct shadow_read {
+    const march_ctx *mc;
+    march_scratch *sc;
+    const march_volume *mv;
+    vec3 p, dir;
+} shadow_read;
+
+static float shadow_density(void *user, float s)
+{
+    const shadow_read *q = user;
+    return density_at(q->mc, q->sc, q->mv, v3_madd(q->p, q->dir, s));
+}
+
 /* Transmittance from p along unit dir over (0, dist) through the volumes
  * that shadow volume a's scattering (for_solid: those that shadow solids
- * by their density): ratio tracking, the product of each volume's own. */
+ * by their density): residual ratio tracking (march_majorant.h), the
+ * product of each volume's own.  The control part is exact, so the
+ * estimate is the true transmittance where the density is known to be
+ * constant, not the 0-or-1 of ratio tracking against a tight majorant. */
 static vec3 transmittance(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 dir, float dist,
                           int a, int for_solid, rng_stream *r)
 {
@@ -65,17 +74,11 @@ static vec3 transmittance(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d
         const march_volume *mv = &mc->volumes[w];
         if (for_solid ? mv->shadow != SHADOW_DENSITY : !march_volume_shadows(mc, w, (size_t)a))
             continue;
-        float s = 0.0f, mu;
-        while (next_collision(mv, p, dir, s, dist, r, &s, &mu)) {
-            vec3 st = v3_scale(mv->extinction, density_at(mc, sc, mv, v3_madd(p, dir, s)));
-            T = v3(T.x * fmaxf(0.0f, 1.0f - st.x / mu), T.y * fmaxf(0.0f, 1.0f - st.y / mu),
-                   T.z * fmaxf(0.0f, 1.0f - st.z / mu));
-            if (vmax(T) < PATH_RR_TRANSMITTANCE) {
-                if (rng_01(r) < PATH_RR_KILL)
-                    return v3(0, 0, 0);
-                T = v3_scale(T, 1.0f / (1.0f - PATH_RR_KILL));
-            }
-        }
+        vec3 o = p, d = dir;
+        march_volume_ray(mv, &o, &d);
+        shadow_read q = {mc, sc, mv, p, dir};
+        if (!march_majorant_transmittance(&mv->maj, o, d, 0.0f, dist, mv->extinction, r, shadow_density, &q, &T))
+            return T;
     }
     return T;
 }
@@ -207,7 +210,16 @@ static vec3 shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit 
                        mc->light_count);
 }
 
-vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background)
+/* Gives r the coordinates dims [d0, d0 + n) of ld's group g. */
+static void give_ld(rng_stream *r, const path_ld *ld, int g, int d0, int n)
+{
+    uint32_t u[SOBOL_DIMS];
+    sobol_owen4(ld->index, path_ld_key(ld, g), d0 + n, u);
+    rng_give(r, u + d0, n);
+}
+
+vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background,
+                const path_ld *ld)
 {
     const wisp_scene *s = mc->scene;
     const size_t nv = mc->volume_count;
@@ -218,7 +230,12 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
      * sources along the way (light scattered once more) are not counted */
     int last = 0;
     float pdf = 0.0f; /* the phase's density of the direction d was drawn with */
+    int flight_group = ld ? 0 : -1; /* the group of the next free flight's samples */
     for (;;) {
+        if (flight_group >= 0) {
+            give_ld(r, ld, flight_group, 2, 2);
+            flight_group = -1;
+        }
         solid_hit hit;
         int has_hit = s->solid_count && solids_first_hit(s->solids, s->solid_count, o, d, 0.0f, INFINITY, &hit);
         float tend = has_hit ? hit.t : INFINITY;
@@ -247,18 +264,23 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
                 L = v3_add(L, v3_scale(v3_mul(beta, src), 1.0f / mu));
             /* the event, by spectral tracking (Kutz et al. 2017, "Spectral
              * and Decomposition Tracking for Rendering Heterogeneous
-             * Volumes"): absorption, scattering or a null collision with
-             * probabilities by the largest channel of the path weight
-             * times each coefficient, so the weights stay bounded; grey
-             * media get probabilities sigma / mu and weights of 1 */
-            vec3 sa = v3_sub(st, ss), sn = v3_sub(v3(mu, mu, mu), st);
-            float wa = fmaxf(0.0f, vmax(v3_mul(beta, sa)));
+             * Volumes"): scattering or a null collision with probabilities
+             * by the largest channel of the path weight times each
+             * coefficient, so the weights stay bounded.  Absorption is not
+             * an event that ends the path but a weight: each event's
+             * weight is its coefficient over mu and its probability, so
+             * a grey medium's path carries 1 - sigma_a / mu per collision
+             * (the albedo at a real one when mu = sigma_t), and Russian
+             * roulette ends the paths that have grown dim.  This keeps
+             * the light a path finds after an absorption would have ended
+             * it: fewer paths end with nothing */
+            vec3 sn = v3_sub(v3(mu, mu, mu), st);
             float ws = vmax(v3_mul(beta, ss)), wn = fmaxf(0.0f, vmax(v3_mul(beta, sn)));
-            float u = rng_01(r) * (wa + ws + wn);
-            if (!(u >= wa))
-                return L; /* absorbed (also when every weight is 0) */
-            if (u >= wa + ws) {
-                float k = (wa + ws + wn) / (mu * wn);
+            float u = rng_01(r) * (ws + wn);
+            if (!(ws + wn > 0.0f))
+                return L; /* a pure absorber at its bound: nothing goes on */
+            if (u >= ws) {
+                float k = (ws + wn) / (mu * wn);
                 beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
                 if (!next_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
                     sc->path_s[a] = -1.0f;
@@ -266,14 +288,21 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             }
             if (last)
                 return L;
-            float k = (wa + ws + wn) / (mu * ws);
+            float k = (ws + wn) / (mu * ws);
             beta = v3(beta.x * ss.x * k, beta.y * ss.y * k, beta.z * ss.z * k);
             bounces++;
+            int low = ld && bounces <= PATH_LD_BOUNCES;
+            if (low)
+                give_ld(r, ld, 2 * bounces - 1, 0, 2);
             L = v3_add(L, v3_mul(beta, direct_light(mc, sc, p, d, a, r)));
             if (bounces >= mc->max_bounces) {
                 if (!s->sky_light && !s->solid_count && !any_disc(mc))
                     return L;
                 last = 1;
+            }
+            if (low) {
+                give_ld(r, ld, 2 * bounces, 0, 2);
+                flight_group = 2 * bounces;
             }
             vec3 nd = phase_sample(&mv->phase, d, r);
             pdf = phase_pdf(&mv->phase, v3_dot(nd, d));

@@ -30,16 +30,40 @@
 
 #include "march.h"
 #include "rng.h"
+#include "sobol.h"
 
 /* Builds every volume's majorant grid; called after march_ctx_cache.
  * Returns OUT_OF_MEMORY (message on the scene's context). */
 wisp_status march_path_prepare(march_ctx *mc);
 
+/* The low-discrepancy samples of one camera path (sobol.h): sample index
+ * of the pixel's point sets, keyed by pixel and seed.  Group 0's
+ * dimensions 0 and 1 place the sample in the pixel (the caller's), 2 and 3
+ * draw the first free flight and its event; at the b-th scattering (b <=
+ * PATH_LD_BOUNCES) group 2b - 1 draws the sun-disc direction of the first
+ * light, and group 2b the phase direction (0, 1) and the next free flight
+ * and event (2, 3).  Every other number comes from the path's stream. */
+typedef struct path_ld {
+    uint32_t index;
+    uint32_t key;
+} path_ld;
+
+/* Scatterings whose samples are low-discrepancy; later ones are random. */
+#define PATH_LD_BOUNCES 16
+
+/* The key of group g of a pixel's point sets. */
+static inline uint32_t path_ld_key(const path_ld *ld, int g)
+{
+    return (uint32_t)rng_mix64(((uint64_t)ld->key << 32) ^ (uint64_t)(g + 1) * 0x9e3779b97f4a7c15ull);
+}
+
 /* One path's radiance estimate along the camera ray (o, d), random numbers
- * from r.  With background 0 the background seen without a scattering
- * is left out (the multiple-scattering grid's paths, march_msgrid.h).
- * Lights marked volumes_only (the exact integrator's sky directions) are
- * never sampled: the path meets the sky itself. */
-vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background);
+ * from r and, when ld is not NULL, the leading ones from ld's points.
+ * With background 0 the background seen without a scattering is left out
+ * (the multiple-scattering grid's paths, march_msgrid.h).  Lights marked
+ * volumes_only (the exact integrator's sky directions) are never sampled:
+ * the path meets the sky itself. */
+vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background,
+                const path_ld *ld);
 
 #endif

@@ -64,18 +64,28 @@ static int render_poll_cancel(render_poll *p)
     return 0;
 }
 
-/* One sample's radiance along the ray through screen point (x, y). */
-static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_rig *rig, int i, int j,
-                          int s, float x, float y)
+/* One sample's radiance along the ray through screen point (x, y); the
+ * path integrator places its samples in the pixel itself, by the pixel's
+ * low-discrepancy points (march_path.h), stratified jointly with the
+ * path's first free flight. */
+static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_rig *rig,
+                          const wisp_image *im, int i, int j, int s, float x, float y)
 {
     vec3 o, d;
+    if (mc->integrator == WISP_INTEGRATOR_PATH) {
+        path_ld ld = {(uint32_t)s, (uint32_t)rng_mix64(((uint64_t)(uint32_t)i << 32 | (uint32_t)j) ^
+                                                       ((uint64_t)mc->seed << 17) ^ 0x51ed270b7a3c4f1dull)};
+        uint32_t uv[2];
+        sobol_owen4(ld.index, path_ld_key(&ld, 0), 2, uv);
+        float u = (float)(uv[0] >> 8) * 0x1p-24f, v = (float)(uv[1] >> 8) * 0x1p-24f;
+        camera_ray(rig, ((float)i + u) / (float)im->width - 0.5f, 0.5f - ((float)j + v) / (float)im->height,
+                   &o, &d);
+        rng_stream r = rng_stream_at((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x9a7bu, mc->seed);
+        return march_path(mc, sc, o, d, &r, 1, &ld);
+    }
     camera_ray(rig, x, y, &o, &d);
     if (mc->integrator == WISP_INTEGRATOR_POV37)
         return march_ray_pov37(mc, sc, o, d);
-    if (mc->integrator == WISP_INTEGRATOR_PATH) {
-        rng_stream r = rng_stream_at((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x9a7bu, mc->seed);
-        return march_path(mc, sc, o, d, &r, 1);
-    }
     float u = mc->jitter ? 1.0f - camera_hash01((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x3cu) : 1.0f;
     return march_ray(mc, sc, o, d, u);
 }
@@ -99,7 +109,7 @@ static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const cam
     for (int s = 0; s < RENDER_PILOT; s++) {
         float x, y;
         camera_sample_round(i, j, s, 0, RENDER_PILOT, im->width, im->height, &x, &y);
-        vec3 c = render_sample(mc, sc, rig, i, j, s, x, y);
+        vec3 c = render_sample(mc, sc, rig, im, i, j, s, x, y);
         double g = ((double)c.x + (double)c.y + (double)c.z) / 3.0;
         if (!isfinite(g))
             g = 0.0;
@@ -120,7 +130,7 @@ static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const cam
         for (int s = s0; s < s0 + nr; s++) {
             float x, y;
             camera_sample_round(i, j, s, s0, nr, im->width, im->height, &x, &y);
-            sum = v3_add(sum, render_sample(mc, sc, rig, i, j, s, x, y));
+            sum = v3_add(sum, render_sample(mc, sc, rig, im, i, j, s, x, y));
         }
     }
     *out = v3_scale(sum, 1.0f / (float)n);
@@ -147,7 +157,7 @@ static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig
                 for (int s = 0; s < spp; s++) {
                     float x, y;
                     camera_sample(i, j, s, spp, im->width, im->height, &x, &y);
-                    sum = v3_add(sum, render_sample(mc, sc, rig, i, j, s, x, y));
+                    sum = v3_add(sum, render_sample(mc, sc, rig, im, i, j, s, x, y));
                 }
                 sum = v3_scale(sum, 1.0f / (float)spp);
                 *rays += (uint64_t)spp;
