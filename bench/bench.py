@@ -607,7 +607,12 @@ def sec_light(args, out):
 # samples per pixel of Cycles' timed renders and the volume step rate the
 # tier's references use (make_references.py).
 CYCLES_BENCH = [("sun_t3_a90", 64, 1.0), ("sun_t15_a99", 64, 1.0), ("cumulus_back", 32, 0.25)]
-PATH_LADDER = [4, 8, 16, 32, 64, 128, 256, 512, 1024]
+# samples per pixel tried, steps of about sqrt(2): the first that reaches
+# Cycles' error is at most 1.41x the samples that would just do
+PATH_LADDER = [4, 6, 8, 11, 16, 23, 32, 45, 64, 91, 128, 181, 256, 362, 512, 724, 1024]
+# samples per pixel of the approximation's exact integrator: the tier's 16,
+# and 4 (the grid, not the pixel's samples, sets its error)
+APPROX_SPP = (16, 4)
 
 
 def light_cycles(args, out):
@@ -669,18 +674,20 @@ def light_cycles(args, out):
             tp = timed({"p": [args.wisp, "render", pp, "--threads", "2", "--quiet", "--spp", str(w_spp),
                               "-o", pf]}, runs)
             w_t = med(tp["p"]["t"])
-        # the approximation, the tier's settings (test_cycles.py run_approx)
+        # the approximation, the tier's settings (test_cycles.py run_approx),
+        # at the tier's 16 samples per pixel and at 4
         a_s = json.loads(json.dumps(scene))
         a_s["march"] = dict(a_s.get("march", {}), integrator="exact", multiple_scattering=True)
         ap = write_scene(a_s, "cycapprox_%s.json" % name)
-        af = os.path.join(WORK, "cycapprox_%s.pfm" % name)
-        ta = timed({"a": [args.wisp, "render", ap, "--threads", "2", "--quiet", "--spp", "16", "-o", af]}, runs)
-        a_t = med(ta["a"]["t"])
-        a_mae = float(np.abs(read_pfm(af) - ref).mean())
+        af = {n: os.path.join(WORK, "cycapprox_%s_%d.pfm" % (name, n)) for n in APPROX_SPP}
+        ta = timed({n: [args.wisp, "render", ap, "--threads", "2", "--quiet", "--spp", str(n), "-o", af[n]]
+                    for n in APPROX_SPP}, runs)
+        a_t = {n: med(ta[n]["t"]) for n in APPROX_SPP}
+        a_mae = {n: float(np.abs(read_pfm(af[n]) - ref).mean()) for n in APPROX_SPP}
         ref_t = sum(man[(name, 64)]["seconds"]) / 2 if (name, 64) in man else None
         ref_spp = man[(name, 64)]["spp"] if (name, 64) in man else None
         # Cycles' time to the approximation's error: MAE ~ 1/sqrt(spp)
-        c_to_a = c_t * (c_mae / a_mae) ** 2 if a_mae > 0 else None
+        c_to_a = {n: c_t * (c_mae / a_mae[n]) ** 2 if a_mae[n] > 0 else None for n in APPROX_SPP}
         rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise))
     out.append("80x60 pixels, 2 threads each, 64 volume bounces (wisp `max_bounces` 65).  Errors are MAE "
                "against the tier's converged Cycles reference (mean of its two seeds; its own two-seed "
@@ -688,24 +695,29 @@ def light_cycles(args, out):
                "out); wisp's are the whole `wisp render` process.  Medians of %d runs (Cycles: %d seeds "
                "in one session).\n" % (runs, runs))
     out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
-               "Cycles / path (target 5x) | approx.: time, MAE | converged Cycles (manifest) / approx. "
-               "(target 50x) | Cycles to the approx.'s MAE / approx. |")
+               "Cycles / path (target 5x) | approx. (exact spp): time, MAE | converged Cycles (manifest) / "
+               "approx. (target 50x) | Cycles to the approx.'s MAE / approx. |")
     out.append("|---|---:|---|---|---:|---|---:|---:|")
     summ = []
     for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise) in rows:
         sp_ratio = c_t / w_t if w_t else None
-        conv = ref_t / a_t if ref_t else None
-        to_a = c_to_a / a_t if c_to_a else None
-        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %.2f s, %.4f (%s) | %s | %s |" % (
+        conv = {n: ref_t / a_t[n] if ref_t else None for n in APPROX_SPP}
+        to_a = {n: c_to_a[n] / a_t[n] if c_to_a[n] else None for n in APPROX_SPP}
+        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s |" % (
             name, ref_noise, cspp, c_t, c_mae,
             ("%d, %.2f s, %.4f" % (w_spp, w_t, w_mae)) if w_spp else "not reached by %d spp" % PATH_LADDER[-1],
             ("**%.1fx** (%s)" % (sp_ratio, "met" if sp_ratio >= 5 else "missed")) if sp_ratio else "-",
-            a_t, a_mae, "MAE <= 0.02: %s" % met(a_mae, 0.02, higher=False),
-            ("**%.0fx** (%d spp, %.0f s; %s)" % (conv, ref_spp, ref_t, "met" if conv >= 50 else "missed"))
-            if conv else "-",
-            ("%.2fx" % to_a) if to_a else "-"))
-        summ.append({"scene": name, "path_speedup": sp_ratio, "approx_vs_converged": conv,
-                     "approx_vs_same_mae": to_a, "approx_mae": a_mae})
+            "; ".join("%d spp: %.2f s, %.4f (MAE <= 0.02: %s)" % (n, a_t[n], a_mae[n],
+                                                                  met(a_mae[n], 0.02, higher=False))
+                      for n in APPROX_SPP),
+            "; ".join(("%d spp: **%.0fx** (%s)" % (n, conv[n], "met" if conv[n] >= 50 and a_mae[n] <= 0.02
+                                                    else "missed")) if conv[n] else "-" for n in APPROX_SPP)
+            + ("; Cycles %d spp, %.0f s" % (ref_spp, ref_t) if ref_t else ""),
+            "; ".join(("%d spp: %.2fx" % (n, to_a[n])) if to_a[n] else "-" for n in APPROX_SPP)))
+        summ.append({"scene": name, "path_speedup": sp_ratio,
+                     "approx_vs_converged": {str(n): conv[n] for n in APPROX_SPP},
+                     "approx_vs_same_mae": {str(n): to_a[n] for n in APPROX_SPP},
+                     "approx_mae": {str(n): a_mae[n] for n in APPROX_SPP}})
     out.append("\nThe converged references were rendered once (tests/cycles/make_references.py) under "
                "another load, so that column compares times from different runs; the others are "
                "same-run ratios.\n")
