@@ -652,11 +652,13 @@ def light_cycles(args, out):
                    "--bounces", "64", "--threads", "2", "--volume-step-rate", str(rate)]
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ct.blender_env())
         secs = [float(x) for x in re.findall(r"render ([0-9.]+) s\)", p.stdout)]
+        cpus = [float(x) for x in re.findall(r"cpu ([0-9.]+) s, render", p.stdout)]
         if p.returncode != 0 or len(secs) != runs:
             raise Failed("blender on %s: exit %d: %s" % (name, p.returncode, p.stdout[-300:]))
         c_mae = med([float(np.abs(np.load(npy.replace("{seed}", sd)).astype(np.float64) - ref).mean())
                      for sd in seeds])
         c_t = med(secs)
+        c_cpu = med(cpus) if len(cpus) == runs else None
         # wisp path: the smallest ladder spp that reaches Cycles' error
         ps = json.loads(json.dumps(scene))
         ps["march"] = {"integrator": "path", "max_bounces": 65, "seed": 1}
@@ -669,11 +671,12 @@ def light_cycles(args, out):
             if e <= c_mae:
                 w_spp, w_mae = n, e
                 break
-        w_t = None
+        w_t = w_cpu = None
         if w_spp:
             tp = timed({"p": [args.wisp, "render", pp, "--threads", "2", "--quiet", "--spp", str(w_spp),
                               "-o", pf]}, runs)
             w_t = med(tp["p"]["t"])
+            w_cpu = med(tp["p"]["cpu"])
         # the approximation, the tier's settings (test_cycles.py run_approx),
         # at the tier's 16 samples per pixel and at 4
         a_s = json.loads(json.dumps(scene))
@@ -688,25 +691,29 @@ def light_cycles(args, out):
         ref_spp = man[(name, 64)]["spp"] if (name, 64) in man else None
         # Cycles' time to the approximation's error: MAE ~ 1/sqrt(spp)
         c_to_a = {n: c_t * (c_mae / a_mae[n]) ** 2 if a_mae[n] > 0 else None for n in APPROX_SPP}
-        rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise))
+        rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
+                     c_cpu, w_cpu))
     out.append("80x60 pixels, 2 threads each, 64 volume bounces (wisp `max_bounces` 65).  Errors are MAE "
                "against the tier's converged Cycles reference (mean of its two seeds; its own two-seed "
                "noise in the table).  Cycles' times are its render call (Blender's start, about 2 s, left "
                "out); wisp's are the whole `wisp render` process.  Medians of %d runs (Cycles: %d seeds "
                "in one session).\n" % (runs, runs))
     out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
-               "Cycles / path (target 5x) | approx. (exact spp): time, MAE | converged Cycles (manifest) / "
+               "Cycles / path (target 5x) | the same, CPU time | approx. (exact spp): time, MAE | converged Cycles (manifest) / "
                "approx. (target 50x) | Cycles to the approx.'s MAE / approx. |")
-    out.append("|---|---:|---|---|---:|---|---:|---:|")
+    out.append("|---|---:|---|---|---:|---|---|---:|---:|")
     summ = []
-    for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise) in rows:
+    for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
+         c_cpu, w_cpu) in rows:
         sp_ratio = c_t / w_t if w_t else None
+        cpu_ratio = c_cpu / w_cpu if c_cpu and w_cpu else None
         conv = {n: ref_t / a_t[n] if ref_t else None for n in APPROX_SPP}
         to_a = {n: c_to_a[n] / a_t[n] if c_to_a[n] else None for n in APPROX_SPP}
-        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s | %s |" % (
             name, ref_noise, cspp, c_t, c_mae,
             ("%d, %.2f s, %.4f" % (w_spp, w_t, w_mae)) if w_spp else "not reached by %d spp" % PATH_LADDER[-1],
             ("**%.1fx** (%s)" % (sp_ratio, "met" if sp_ratio >= 5 else "missed")) if sp_ratio else "-",
+            ("Cycles %.2f s, wisp %.2f s: %.1fx" % (c_cpu, w_cpu, cpu_ratio)) if cpu_ratio else "-",
             "; ".join("%d spp: %.2f s, %.4f (MAE <= 0.02: %s)" % (n, a_t[n], a_mae[n],
                                                                   met(a_mae[n], 0.02, higher=False))
                       for n in APPROX_SPP),
@@ -714,7 +721,7 @@ def light_cycles(args, out):
                                                     else "missed")) if conv[n] else "-" for n in APPROX_SPP)
             + ("; Cycles %d spp, %.0f s" % (ref_spp, ref_t) if ref_t else ""),
             "; ".join(("%d spp: %.2fx" % (n, to_a[n])) if to_a[n] else "-" for n in APPROX_SPP)))
-        summ.append({"scene": name, "path_speedup": sp_ratio,
+        summ.append({"scene": name, "path_speedup": sp_ratio, "path_speedup_cpu": cpu_ratio,
                      "approx_vs_converged": {str(n): conv[n] for n in APPROX_SPP},
                      "approx_vs_same_mae": {str(n): to_a[n] for n in APPROX_SPP},
                      "approx_mae": {str(n): a_mae[n] for n in APPROX_SPP}})

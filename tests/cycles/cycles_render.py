@@ -288,9 +288,9 @@ def render_pixels(out_npy):
     scene.render.image_settings.color_depth = "32"
     scene.render.image_settings.exr_codec = "ZIP"
     scene.render.filepath = exr
-    t0 = time.monotonic()
+    t0, c0 = time.monotonic(), time.process_time()
     bpy.ops.render.render(write_still=True)
-    seconds = time.monotonic() - t0
+    seconds, cpu = time.monotonic() - t0, time.process_time() - c0
     img = bpy.data.images.load(exr)
     w, h = img.size
     px = np.empty(w * h * 4, dtype=np.float32)
@@ -303,7 +303,7 @@ def render_pixels(out_npy):
     tmp = out_npy + ".tmp.npy"
     np.save(tmp, a)
     os.replace(tmp, out_npy)
-    return seconds
+    return seconds, cpu
 
 
 def main(argv):
@@ -335,10 +335,12 @@ def main(argv):
     for seed in a.seed:
         build(sc, a.spp, seed, a.bounces, a.threads, a.volume_step_rate)
         out = a.out.replace("{seed}", str(seed))
-        seconds = render_pixels(out)
+        seconds, cpu = render_pixels(out)
+        # the render call's CPU time (every thread of the process) before
+        # its wall time, which the callers read as "render N s)"
         print("cycles_render: wrote %s (%dx%d, %d spp, seed %d, %d volume bounces, Blender %s, "
-              "render %.2f s)" % (out, sc["width"], sc["height"], a.spp, seed, a.bounces,
-                                  bpy.app.version_string, seconds))
+              "cpu %.2f s, render %.2f s)" % (out, sc["width"], sc["height"], a.spp, seed, a.bounces,
+                                             bpy.app.version_string, cpu, seconds))
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ static void majorant_dims(march_majorant *m, aabb box)
     m->inv_cell = v3(size.x > 0.0f ? (float)m->n[0] / size.x : 0.0f,
                      size.y > 0.0f ? (float)m->n[1] / size.y : 0.0f,
                      size.z > 0.0f ? (float)m->n[2] / size.z : 0.0f);
+    m->cell_size = v3(size.x / (float)m->n[0], size.y / (float)m->n[1], size.z / (float)m->n[2]);
 }
 
 /* The cache nodes a trilinear read at u in [lo, hi] can touch, on one axis
@@ -124,6 +125,7 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
         m->n[0] = m->n[1] = m->n[2] = 1;
         m->inv_cell = v3(size.x > 0.0f ? 1.0f / size.x : 0.0f, size.y > 0.0f ? 1.0f / size.y : 0.0f,
                          size.z > 0.0f ? 1.0f / size.z : 0.0f);
+        m->cell_size = size;
     }
     return 1;
 }
@@ -155,22 +157,20 @@ static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s
     float pa[3] = {o.x + d.x * a, o.y + d.y * a, o.z + d.z * a};
     float dd[3] = {d.x, d.y, d.z}, lo[3] = {m->box.min.x, m->box.min.y, m->box.min.z};
     float inv[3] = {m->inv_cell.x, m->inv_cell.y, m->inv_cell.z};
+    float h[3] = {m->cell_size.x, m->cell_size.y, m->cell_size.z};
     for (int ax = 0; ax < 3; ax++) {
         float u = (pa[ax] - lo[ax]) * inv[ax];
-        int i = (int)floorf(u);
+        int i = (int)u; /* u >= 0 but for rounding, which the clamp takes */
         i = i < 0 ? 0 : i >= m->n[ax] ? m->n[ax] - 1 : i;
         /* a ray entering on a face belongs to the cell it goes into */
         if (dd[ax] < 0.0f && u == (float)i && i > 0)
             i--;
         w->idx[ax] = i;
-        if (dd[ax] > 0.0f && inv[ax] > 0.0f) {
-            w->step[ax] = 1;
-            w->next[ax] = a + (lo[ax] + (float)(i + 1) / inv[ax] - pa[ax]) / dd[ax];
-            w->delta[ax] = 1.0f / (inv[ax] * dd[ax]);
-        } else if (dd[ax] < 0.0f && inv[ax] > 0.0f) {
-            w->step[ax] = -1;
-            w->next[ax] = a + (lo[ax] + (float)i / inv[ax] - pa[ax]) / dd[ax];
-            w->delta[ax] = -1.0f / (inv[ax] * dd[ax]);
+        if (dd[ax] != 0.0f && inv[ax] > 0.0f) {
+            float id = 1.0f / dd[ax];
+            w->step[ax] = dd[ax] > 0.0f ? 1 : -1;
+            w->next[ax] = a + (lo[ax] + (float)(dd[ax] > 0.0f ? i + 1 : i) * h[ax] - pa[ax]) * id;
+            w->delta[ax] = h[ax] * fabsf(id);
         } else {
             w->step[ax] = 0;
             w->next[ax] = INFINITY;

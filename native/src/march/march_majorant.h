@@ -31,6 +31,7 @@ typedef struct march_majorant {
     int n[3];
     aabb box;       /* the volume's bounds, in its own frame */
     vec3 inv_cell;  /* cells per metre per axis */
+    vec3 cell_size; /* metres per cell per axis */
     float scale;    /* sigma_t's largest channel per unit density (> 0) */
 } march_majorant;
 

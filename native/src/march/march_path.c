@@ -292,8 +292,8 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             beta = v3(beta.x * ss.x * k, beta.y * ss.y * k, beta.z * ss.z * k);
             bounces++;
             int low = ld && bounces <= PATH_LD_BOUNCES;
-            if (low)
-                give_ld(r, ld, 2 * bounces - 1, 0, 2);
+            if (low && mc->light_count && mc->lights[0].cos_half_angle < 1.0f)
+                give_ld(r, ld, 2 * bounces - 1, 0, 2); /* the first light's disc */
             L = v3_add(L, v3_mul(beta, direct_light(mc, sc, p, d, a, r)));
             if (bounces >= mc->max_bounces) {
                 if (!s->sky_light && !s->solid_count && !any_disc(mc))

@@ -41,7 +41,7 @@ wisp_status march_path_prepare(march_ctx *mc);
  * dimensions 0 and 1 place the sample in the pixel (the caller's), 2 and 3
  * draw the first free flight and its event; at the b-th scattering (b <=
  * PATH_LD_BOUNCES) group 2b - 1 draws the sun-disc direction of the first
- * light, and group 2b the phase direction (0, 1) and the next free flight
+ * light (when it has a disc), and group 2b the phase direction (0, 1) and the next free flight
  * and event (2, 3).  Every other number comes from the path's stream. */
 typedef struct path_ld {
     uint32_t index;
@@ -49,7 +49,7 @@ typedef struct path_ld {
 } path_ld;
 
 /* Scatterings whose samples are low-discrepancy; later ones are random. */
-#define PATH_LD_BOUNCES 16
+#define PATH_LD_BOUNCES 4
 
 /* The key of group g of a pixel's point sets. */
 static inline uint32_t path_ld_key(const path_ld *ld, int g)
