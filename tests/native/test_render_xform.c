@@ -209,7 +209,11 @@ static void test_turned_equals_camera_turned_back(wisp_context *ctx)
     shadows_mode = "table";
     /* The path integrator: the same random streams in both frames, so the
      * difference is rounding that flips a few decisions; it must be far
-     * below the noise itself, measured as the MAE between two seeds. */
+     * below the noise itself, measured as the MAE between two seeds (a
+     * wrong frame would differ by the image's own contrast).  A flipped
+     * decision costs more with the low-discrepancy samples (march_path.h):
+     * 0.065 of the noise without them, 0.10 with them, so the bound is a
+     * fifth of the noise. */
     turned_scene(1, "path", 0);
     wisp_image *a = render_json(ctx, 2);
     turned_scene(0, "path", 0);
@@ -220,7 +224,7 @@ static void test_turned_equals_camera_turned_back(wisp_context *ctx)
         double mae = ru_mae(a, b), noise = ru_mae(b, c);
         printf("path: turned vs turned back MAE %.3g, two seeds MAE %.3g\n", mae, noise);
         CHECK(noise > 0);
-        CHECK(mae <= 0.1 * noise);
+        CHECK(mae <= 0.2 * noise);
     }
     wisp_image_destroy(a);
     wisp_image_destroy(b);
