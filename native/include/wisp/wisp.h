@@ -846,6 +846,49 @@ WISP_API wisp_status wisp_scene_set_lights(wisp_scene *scene, const wisp_light_d
  * optics NULL means the defaults. */
 WISP_API wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name,
                                            wisp_volume *volume, const wisp_optics_desc *optics);
+/* A grid volume's emission grid, a scene file's "emission_grid" (fire,
+ * docs/models.md "Fire"; the fields are named as its keys): a second,
+ * emission-only grid volume that neither absorbs nor scatters nor
+ * shadows, and where it reads g >= 0 adds per metre, per channel,
+ *   color mode:     color strength g
+ *   blackbody mode: tint sigma/pi 1e-6 mix(1, T^4, intensity) bb(T),
+ *                   T = temperature g kelvin
+ * as Blender's Principled Volume emits (Emission Color and Strength, or
+ * Blackbody Intensity, Tint and a Temperature attribute; sigma the
+ * Stefan-Boltzmann constant, bb(T) Cycles' blackbody colour of luminance
+ * 1).  Only the fields of the mode are read. */
+typedef enum wisp_emission_mode {
+    WISP_EMISSION_BLACKBODY = 0, /* the grid is a temperature */
+    WISP_EMISSION_COLOR = 1      /* the grid scales a colour */
+} wisp_emission_mode;
+
+typedef struct wisp_emission_desc {
+    size_t size;        /* sizeof(wisp_emission_desc), set by wisp_emission_desc_default */
+    int mode;           /* wisp_emission_mode (default blackbody) */
+    const char *grid;   /* the grid's name in its .vdb, 1..63 characters, kept for
+                         * messages and the POV-Ray export (copied); NULL: "emission" */
+    double temperature; /* blackbody: kelvin per unit of the grid, (0, 1e5] (default 1000) */
+    double intensity;   /* blackbody: [0, 1] (default 1) */
+    double tint[3];     /* blackbody: >= 0 (default 1) */
+    double color[3];    /* color: linear, >= 0 (default 1) */
+    double strength;    /* color: per unit of the grid, [0, 1e6] (default 1) */
+} wisp_emission_desc;
+
+/* Fills emission with the defaults above (Principled Volume's). */
+WISP_API void wisp_emission_desc_default(wisp_emission_desc *emission);
+/* Gives the volume called name (added by wisp_scene_add_volume; a "grid"
+ * model volume) the emission grid grid: a "grid" model volume whose bounds
+ * are in that volume's own frame (a scene file maps the second grid's
+ * OpenVDB bounds as the volume's "bounds" map its grid's) and that is
+ * sampled by its own "interpolate" (a scene file gives it the volume's).
+ * It is placed as the volume is: not yet committed, it gets the volume's
+ * transform and is committed here; committed, its transform must be the
+ * volume's.  The scene takes ownership of grid on success only; an
+ * emission grid the volume had is destroyed.  emission NULL means the
+ * defaults. */
+WISP_API wisp_status wisp_scene_set_volume_emission(wisp_scene *scene, const char *name,
+                                                    wisp_volume *grid,
+                                                    const wisp_emission_desc *emission);
 /* The background colour (the sky dome's below the horizon when there is a
  * sky: it leaves wisp_scene_set_sky's texture as it is) and the ambient
  * light, each channel >= 0. */

@@ -217,6 +217,18 @@ wisp_status wisp_scene_add_volume(wisp_scene *scene, const char *name, wisp_volu
     return scene_build_add_volume(scene, name, volume, optics);
 }
 
+void wisp_emission_desc_default(wisp_emission_desc *emission)
+{
+    if (emission)
+        scene_build_emission_default(emission);
+}
+
+wisp_status wisp_scene_set_volume_emission(wisp_scene *scene, const char *name, wisp_volume *grid,
+                                           const wisp_emission_desc *emission)
+{
+    return scene_build_volume_emission(scene, name, grid, emission);
+}
+
 wisp_status wisp_scene_set_background(wisp_scene *scene, const double color[3],
                                       const double ambient[3])
 {

@@ -57,6 +57,20 @@ void scene_build_solid_default(wisp_solid_desc *d);
 wisp_status scene_add_solid(const scene_site *site, wisp_scene *s, const wisp_solid_desc *d);
 wisp_status scene_build_add_solid(wisp_scene *s, const wisp_solid_desc *solid);
 
+/* A volume's emission grid (scene_build_emission.c): the defaults (as
+ * emitter_default's, in the blackbody mode); d checked and made the
+ * emitter e (a scene file's emission_grid keys, below `where`); and the
+ * committed grid-model volume grid, placed as volume index is placed,
+ * checked and made that volume's emission grid with emitter e (the scene
+ * owns grid on success only; a grid it had before is destroyed). */
+void scene_build_emission_default(wisp_emission_desc *d);
+wisp_status scene_check_emission(const scene_site *site, const wisp_emission_desc *d,
+                                 scene_emitter *e);
+wisp_status scene_set_volume_emission(const scene_site *site, wisp_scene *s, size_t index,
+                                      wisp_volume *grid, const scene_emitter *e);
+wisp_status scene_build_volume_emission(wisp_scene *s, const char *name, wisp_volume *grid,
+                                        const wisp_emission_desc *emission);
+
 /* The PNG output's exposure and view (fields "exposure", "view"). */
 wisp_status scene_set_view(const scene_site *site, wisp_scene *s, double exposure, int view);
 wisp_status scene_build_view(wisp_scene *s, double exposure, int view);

@@ -439,11 +439,18 @@ static wisp_status read_optics(const json_reader *r, const cJSON *jo, const char
  * (color)}.  The grid is read as the volume's is, and placed as the
  * volume's grid is placed: its own OpenVDB bounds, moved and stretched as
  * the volume's explicit "bounds" move and stretch the volume's grid. */
+static wisp_status read_emission_volume(const json_reader *r, const cJSON *jf, const char *path,
+                                        const char *grid_name, const scene_volume *sv,
+                                        wisp_volume *ev, const double gmin[3],
+                                        const double gmax[3], const double mn[3],
+                                        const double mx[3]);
+
 static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, const char *path,
-                                      const cJSON *jf, const char *model, scene_volume *sv,
-                                      const double gmin[3], const double gmax[3],
+                                      const cJSON *jf, const char *model, wisp_scene *s,
+                                      size_t index, const double gmin[3], const double gmax[3],
                                       const double mn[3], const double mx[3])
 {
+    scene_volume *sv = &s->volumes[index];
     static const char *const keys[] = {"grid", "mode", "temperature", "intensity",
                                        "tint", "color", "strength"};
     static const char *const modes[] = {"blackbody", "color"};
@@ -491,29 +498,65 @@ static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, con
         st = jr_color(r, je, path, "color", &e->color);
         if (!st)
             st = jr_float(r, je, path, "strength", &e->strength,
-                          (jr_range){0, 1e6, 0, 0, "an emission strength per unit of the grid"});
+                          scene_key_emission_strength);
     } else {
         st = jr_float(r, je, path, "temperature", &e->temperature,
-                      (jr_range){0, 1e5, 1, 0, "kelvin per unit of the grid"});
+                      scene_key_emission_temperature);
         if (!st)
             st = jr_float(r, je, path, "intensity", &e->intensity,
-                          (jr_range){0, 1, 0, 0, "Principled Volume's blackbody intensity"});
+                          scene_key_emission_intensity);
         if (!st)
             st = jr_color(r, je, path, "tint", &e->tint);
     }
     if (st)
         return st;
+    /* the emitter as the builder takes it, checked by its
+     * scene_check_emission */
+    wisp_emission_desc ed;
+    scene_build_emission_default(&ed);
+    ed.mode = mode ? WISP_EMISSION_COLOR : WISP_EMISSION_BLACKBODY;
+    ed.grid = e->grid;
+    ed.temperature = e->temperature;
+    ed.intensity = e->intensity;
+    ed.strength = e->strength;
+    const vec3 *ev3[2] = {&e->tint, &e->color};
+    double *ed3[2] = {ed.tint, ed.color};
+    for (int k = 0; k < 2; k++)
+        ed3[k][0] = ev3[k]->x, ed3[k][1] = ev3[k]->y, ed3[k][2] = ev3[k]->z;
+    scene_site site = {r->ctx, r, path};
+    if ((st = scene_check_emission(&site, &ed, e)))
+        return st;
 
-    if ((st = volume_create(r->ctx, "grid", &sv->emission)))
+    wisp_volume *ev = NULL;
+    if ((st = volume_create(r->ctx, "grid", &ev)))
         return lib_fail(r, st, path);
+    st = read_emission_volume(r, jf, path, e->grid, sv, ev, gmin, gmax, mn, mx);
+    if (!st)
+        st = scene_set_volume_emission(&site, s, index, ev, e);
+    if (st)
+        volume_destroy(ev);
+    return st;
+}
+
+/* The emission grid's volume ev: grid grid_name of the volume's file jf,
+ * sampled as the volume is, its OpenVDB bounds mapped as the volume's
+ * grid's are (gmin..gmax to mn..mx), placed and committed. */
+static wisp_status read_emission_volume(const json_reader *r, const cJSON *jf, const char *path,
+                                        const char *grid_name, const scene_volume *sv,
+                                        wisp_volume *ev, const double gmin[3],
+                                        const double gmax[3], const double mn[3],
+                                        const double mx[3])
+{
+    wisp_status st;
+    char p[JR_PATH_MAX];
     double imode = 1.0;
     if (volume_get_param(sv->volume, "interpolate", &imode) == WISP_STATUS_OK &&
-        (st = volume_set_param(sv->emission, "interpolate", imode)))
+        (st = volume_set_param(ev, "interpolate", imode)))
         return lib_fail(r, st, path);
     int have = 0;
     double emin[3], emax[3];
     jr_path_key(p, path, "grid");
-    if ((st = read_grid_file(r, jf, p, e->grid, 0, sv->emission, &have, emin, emax)))
+    if ((st = read_grid_file(r, jf, p, grid_name, 0, ev, &have, emin, emax)))
         return st;
     for (int a = 0; a < 3; a++) {
         /* the affine map that took the volume's own grid bounds to its bounds */
@@ -524,8 +567,8 @@ static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, con
     /* the flame sits in the volume's own frame, placed as the volume is */
     double pm[16];
     volume_get_transform(sv->volume, pm);
-    if ((st = volume_set_bounds(sv->emission, emin, emax, WISP_BOUNDS_BOX)) ||
-        (st = volume_set_transform(sv->emission, pm)) || (st = volume_commit(sv->emission)))
+    if ((st = volume_set_bounds(ev, emin, emax, WISP_BOUNDS_BOX)) ||
+        (st = volume_set_transform(ev, pm)) || (st = volume_commit(ev)))
         return lib_fail(r, st, path);
     return WISP_STATUS_OK;
 }
@@ -795,7 +838,7 @@ static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char
             memcpy(gmin, bmin, sizeof gmin);
             memcpy(gmax, bmax, sizeof gmax);
         }
-        if ((st = read_emission_grid(r, jr_get(jv, "emission_grid"), p, jf, model, sv, gmin, gmax,
+        if ((st = read_emission_grid(r, jr_get(jv, "emission_grid"), p, jf, model, s, index, gmin, gmax,
                                      bmin, bmax)))
             return st;
     }

@@ -16,6 +16,12 @@ const jr_range scene_key_fade_power = {0, 100, 1, 0, NULL};
 
 const jr_range scene_key_extinction = {0, INFINITY, 0, 0, NULL};
 
+const jr_range scene_key_emission_strength = {0, 1e6, 0, 0,
+                                              "an emission strength per unit of the grid"};
+const jr_range scene_key_emission_temperature = {0, 1e5, 1, 0, "kelvin per unit of the grid"};
+const jr_range scene_key_emission_intensity = {0, 1, 0, 0,
+                                               "Principled Volume's blackbody intensity"};
+
 const jr_range scene_key_step = {0, JR_NUM_MAX, 1, 0, "metres, or \"auto\""};
 const jr_range scene_key_table_res = {2, 1024, 0, 0, NULL};
 const jr_range scene_key_termination = {0, 1, 0, 1, "a transmittance; 0 never stops early"};

@@ -19,6 +19,10 @@ extern const jr_range scene_key_fade_distance;
 extern const jr_range scene_key_fade_power;
 /* a volume's "optics" (a phase parameter's range is its phase table row's) */
 extern const jr_range scene_key_extinction;
+/* a grid volume's "emission_grid" (emitter.h) */
+extern const jr_range scene_key_emission_strength;
+extern const jr_range scene_key_emission_temperature;
+extern const jr_range scene_key_emission_intensity;
 /* "march"; the integer keys' ranges are whole numbers in [lo, hi] */
 extern const jr_range scene_key_step;          /* step and shadow_step; "auto" is 0 */
 extern const jr_range scene_key_table_res;
