@@ -159,6 +159,146 @@ static void sized_structs(wisp_context *ctx)
     wisp_scene_destroy(plain);
 }
 
+/* A grid-model volume over [-1, 1]^3 whose 4^3 voxels read value. */
+static wisp_volume *cube_grid(wisp_context *ctx, float value, int commit)
+{
+    float data[64];
+    for (int i = 0; i < 64; i++)
+        data[i] = value;
+    wisp_volume *v = NULL;
+    CHECK_OK(ctx, wisp_volume_create(ctx, "grid", &v));
+    const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    CHECK_OK(ctx, wisp_volume_set_bounds(v, lo, hi, WISP_BOUNDS_BOX));
+    CHECK_OK(ctx, wisp_volume_set_grid(v, 4, 4, 4, data));
+    if (commit)
+        CHECK_OK(ctx, wisp_volume_commit(v));
+    return v;
+}
+
+static float image_max(const wisp_image *im, int channel)
+{
+    float mx = 0;
+    for (size_t i = 0; im && i < 16 * 10; i++)
+        mx = wisp_image_pixels_const(im)[3 * i + channel] > mx ? wisp_image_pixels_const(im)[3 * i + channel] : mx;
+    return mx;
+}
+
+/* The emission grid's call: each bad value fails naming the call and the
+ * field, leaves the scene as it was (it renders as a scene that never had
+ * the call) and the grid with the caller, uncommitted; a good call makes
+ * the smoke glow. */
+static void emission_grid(wisp_context *ctx)
+{
+    wisp_scene *s = NULL, *plain = NULL;
+    CHECK_OK(ctx, wisp_scene_create(ctx, &s));
+    CHECK_OK(ctx, wisp_scene_create(ctx, &plain));
+    wisp_scene *both[2] = {s, plain};
+    for (int k = 0; k < 2; k++) {
+        CHECK_OK(ctx, wisp_scene_set_image(both[k], 16, 10, 1));
+        CHECK_OK(ctx, wisp_scene_add_volume(both[k], "smoke", cube_grid(ctx, 0.5f, 1), NULL));
+        CHECK_OK(ctx, wisp_scene_add_volume(both[k], "puff", puff(ctx), NULL));
+    }
+    wisp_volume *flame = cube_grid(ctx, 1.5f, 0);
+    wisp_volume *cloud = puff(ctx);
+    wisp_emission_desc e;
+    wisp_emission_desc_default(&e);
+    CHECK(e.size == sizeof e && e.mode == WISP_EMISSION_BLACKBODY && e.temperature == 1000 &&
+          e.intensity == 1 && e.strength == 1 && e.tint[1] == 1 && e.color[2] == 1 && !e.grid);
+    struct {
+        const char *what, *message;
+        int mode;
+        double strength, intensity, temperature;
+        size_t size;
+        const char *volume;
+        int cloud_grid;
+    } bad[] = {
+        {"negative strength", "wisp_scene_set_volume_emission: strength: -1 ", 1, -1, 1, 1000,
+         sizeof e, "smoke", 0},
+        {"intensity above 1", "wisp_scene_set_volume_emission: intensity: 1.5 ", 0, 1, 1.5, 1000,
+         sizeof e, "smoke", 0},
+        {"intensity below 0", "wisp_scene_set_volume_emission: intensity: -0.25 ", 0, 1, -0.25,
+         1000, sizeof e, "smoke", 0},
+        {"temperature 0", "wisp_scene_set_volume_emission: temperature: 0 ", 0, 1, 1, 0, sizeof e,
+         "smoke", 0},
+        {"a mode", "wisp_scene_set_volume_emission: mode: 2 is not blackbody (0) or color (1)", 2,
+         1, 1, 1000, sizeof e, "smoke", 0},
+        {"a bad size", "wisp_emission_desc: size 0", 0, 1, 1, 1000, 0, "smoke", 0},
+        {"a non-grid volume", "wisp_scene_set_volume_emission: volume \"puff\" is a cloud volume",
+         0, 1, 1, 1000, sizeof e, "puff", 0},
+        {"a non-grid emission grid",
+         "wisp_scene_set_volume_emission: grid: a cloud volume is not a grid", 0, 1, 1, 1000,
+         sizeof e, "smoke", 1},
+        {"no such volume", "wisp_scene_set_volume_emission: the scene has no volume called \"fire\"",
+         0, 1, 1, 1000, sizeof e, "fire", 0},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        wisp_emission_desc d = e;
+        d.mode = bad[i].mode;
+        d.strength = bad[i].strength;
+        d.intensity = bad[i].intensity;
+        d.temperature = bad[i].temperature;
+        d.size = bad[i].size;
+        wisp_status st = wisp_scene_set_volume_emission(s, bad[i].volume,
+                                                        bad[i].cloud_grid ? cloud : flame, &d);
+        CHECK(st == WISP_STATUS_INVALID_ARGUMENT);
+        if (!strstr(wisp_context_last_error(ctx), bad[i].message))
+            printf("%s: got \"%s\", want \"%s\"\n", bad[i].what, wisp_context_last_error(ctx),
+                   bad[i].message);
+        CHECK(strstr(wisp_context_last_error(ctx), bad[i].message) != NULL);
+    }
+    /* a committed grid placed elsewhere than its volume */
+    wisp_volume *moved = cube_grid(ctx, 1.5f, 0);
+    const double shift[16] = {1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    CHECK_OK(ctx, wisp_volume_set_transform(moved, shift));
+    CHECK_OK(ctx, wisp_volume_commit(moved));
+    CHECK(wisp_scene_set_volume_emission(s, "smoke", moved, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "grid: the emission grid must be committed and "
+                                               "placed by volume \"smoke\"'s transform") != NULL);
+    /* the scene's own volume as its emission grid */
+    CHECK(wisp_scene_set_volume_emission(s, "smoke", (wisp_volume *)wisp_scene_volume(s, 0), NULL) ==
+          WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "grid: this volume is already in the scene") != NULL);
+    /* nothing changed: the refused grid is still the caller's and uncommitted
+     * (its bounds may still be set), and the scene renders as the plain one */
+    const double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    CHECK_OK(ctx, wisp_volume_set_bounds(flame, lo, hi, WISP_BOUNDS_BOX));
+    CHECK(wisp_scene_volume_count(s) == 2);
+    wisp_scene *ref = NULL;
+    CHECK_OK(ctx, wisp_scene_create(ctx, &ref));
+    CHECK_OK(ctx, wisp_scene_set_image(ref, 16, 10, 1));
+    CHECK_OK(ctx, wisp_scene_add_volume(ref, "smoke", cube_grid(ctx, 0.5f, 1), NULL));
+    CHECK_OK(ctx, wisp_scene_add_volume(ref, "puff", puff(ctx), NULL));
+    CHECK_OK(ctx, wisp_scene_commit(ref));
+    /* a good call, twice: the second grid replaces the first */
+    wisp_emission_desc c = e;
+    c.mode = WISP_EMISSION_COLOR;
+    c.grid = "flame";
+    c.color[0] = 4, c.color[1] = 1, c.color[2] = 0;
+    CHECK_OK(ctx, wisp_scene_set_volume_emission(s, "smoke", cube_grid(ctx, 1.0f, 0), &c));
+    CHECK_OK(ctx, wisp_scene_set_volume_emission(s, "smoke", flame, &c));
+    CHECK_OK(ctx, wisp_scene_commit(s));
+    CHECK_OK(ctx, wisp_scene_commit(plain));
+    wisp_image *a = NULL, *b = NULL, *r = NULL;
+    CHECK_OK(ctx, wisp_render(s, NULL, NULL, NULL, &a));
+    CHECK_OK(ctx, wisp_render(plain, NULL, NULL, NULL, &b));
+    CHECK_OK(ctx, wisp_render(ref, NULL, NULL, NULL, &r));
+    CHECK(same_image(b, r));
+    /* the colour mode's red is 4 times its green per unit of the grid: the
+     * glow adds more red than green where the smoke is */
+    CHECK(image_max(a, 0) - image_max(b, 0) > 0.05f);
+    CHECK(image_max(a, 0) - image_max(b, 0) > 2.0f * (image_max(a, 1) - image_max(b, 1)));
+    CHECK(wisp_scene_set_volume_emission(s, "smoke", moved, NULL) == WISP_STATUS_INVALID_ARGUMENT);
+    CHECK(strstr(wisp_context_last_error(ctx), "wisp_scene_set_volume_emission: the scene is committed") != NULL);
+    wisp_image_destroy(a);
+    wisp_image_destroy(b);
+    wisp_image_destroy(r);
+    wisp_volume_destroy(moved);
+    wisp_volume_destroy(cloud);
+    wisp_scene_destroy(s);
+    wisp_scene_destroy(plain);
+    wisp_scene_destroy(ref);
+}
+
 int main(void)
 {
     wisp_context *ctx = NULL;
@@ -230,6 +370,7 @@ int main(void)
     CHECK(wisp_scene_commit(s) == WISP_STATUS_INVALID_ARGUMENT);
     wisp_scene_destroy(s);
     sized_structs(ctx);
+    emission_grid(ctx);
     wisp_context_destroy(ctx);
     return check_summary();
 }

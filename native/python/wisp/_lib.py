@@ -177,6 +177,12 @@ class OpticsDesc_t(Structure):
                 ("phase_params", c_double * 4), ("self_shadow", c_int), ("shadow", c_int)]
 
 
+class EmissionDesc_t(Structure):
+    _fields_ = [("size", c_size_t), ("mode", c_int), ("grid", c_char_p),
+                ("temperature", c_double), ("intensity", c_double), ("tint", c_double * 3),
+                ("color", c_double * 3), ("strength", c_double)]
+
+
 class MarchPov37_t(Structure):
     _fields_ = [("intervals", c_int), ("samples", c_int), ("aa_level", c_int),
                 ("aa_threshold", c_double), ("multiple_scattering", c_int)]
@@ -308,6 +314,8 @@ _SIGNATURES = {
     "wisp_scene_set_camera": (ST, [SCENE_P, POINTER(CameraDesc_t)]),
     "wisp_scene_set_lights": (ST, [SCENE_P, POINTER(LightDesc_t), c_size_t]),
     "wisp_scene_add_volume": (ST, [SCENE_P, c_char_p, VOLUME_P, POINTER(OpticsDesc_t)]),
+    "wisp_emission_desc_default": (None, [POINTER(EmissionDesc_t)]),
+    "wisp_scene_set_volume_emission": (ST, [SCENE_P, c_char_p, VOLUME_P, POINTER(EmissionDesc_t)]),
     "wisp_scene_set_background": (ST, [SCENE_P, D3, D3]),
     "wisp_scene_set_image": (ST, [SCENE_P, c_int, c_int, c_int]),
     "wisp_scene_set_integrator": (ST, [SCENE_P, c_int]),

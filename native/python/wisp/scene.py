@@ -27,6 +27,9 @@ _SOLID_KEYS = {"plane": ("normal", "offset"), "sphere": ("center", "radius"),
                "box": ("min", "max"), "cylinder": ("base", "cap", "radius"),
                "disc": ("center", "normal", "radius")}
 _VECTORS = ("normal", "center", "min", "max", "base", "cap")
+_EMISSION_MODES = ("blackbody", "color")
+_EMISSION_KEYS = {"blackbody": ("temperature", "intensity", "tint"),
+                  "color": ("color", "strength")}
 
 
 def _choice(what, value, names):
@@ -142,6 +145,30 @@ class Scene(Handle):
         if optics:
             raise ValueError("optics: unknown keys %s" % ", ".join(sorted(optics)))
         _lib.lib().wisp_scene_add_volume(self, _lib.cstr(name), volume, ctypes.byref(o))
+        volume._give_to(self)
+
+    def set_volume_emission(self, name, volume, grid=None, mode="blackbody", **keys):
+        """Gives the grid volume called name an emission grid, a scene
+        file's "emission_grid" (fire): volume, a "grid" model Volume with
+        its bounds in that volume's own frame (this scene then owns it, as
+        add_volume's), placed by the scene as the volume is; grid, the
+        grid's name in its .vdb (for messages and the POV-Ray export); mode
+        "blackbody" with temperature (kelvin per unit of the grid),
+        intensity and tint, or "color" with color and strength (each colour
+        a number or [r, g, b]); keys not given take Principled Volume's
+        defaults."""
+        e = _lib.EmissionDesc_t()
+        _lib.lib().wisp_emission_desc_default(ctypes.byref(e))
+        e.mode = _choice("emission mode", mode, _EMISSION_MODES)
+        own = _EMISSION_KEYS[_EMISSION_MODES[e.mode]]
+        for k, v in keys.items():
+            if k not in own:
+                raise ValueError("emission: %r is not a key of the %s mode (its keys: %s)"
+                                 % (k, _EMISSION_MODES[e.mode], ", ".join(own)))
+            setattr(e, k, _color(v) if k in ("tint", "color") else float(v))
+        name_b = None if grid is None else grid.encode("utf-8")
+        e.grid = name_b
+        _lib.lib().wisp_scene_set_volume_emission(self, _lib.cstr(name), volume, ctypes.byref(e))
         volume._give_to(self)
 
     def set_background(self, color, ambient=(0.1, 0.1, 0.1)):
