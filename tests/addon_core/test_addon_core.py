@@ -288,13 +288,66 @@ def test_built_scene_exports_as_parsed(tmp_path):
         assert open(tmp_path / "a" / f, "rb").read() == open(tmp_path / "b" / f, "rb").read(), f
 
 
-def test_emission_grid_is_the_one_gap():
+def _fire_vdb(path):
+    """A smoke ball with a flame in its lower half, off its corner (so its
+    bounds differ from the smoke's), written by Debian's python3-openvdb."""
+    import numpy as np
+    vdb = pytest.importorskip("pyopenvdb")
+    n, m = 10, 5
+    i, j, k = np.meshgrid(*[np.arange(n, dtype=np.float32)] * 3, indexing="ij")
+    smoke = np.clip(1 - np.sqrt((i - 4.5) ** 2 + (j - 4.5) ** 2 + (k - 4.5) ** 2) / 4.5, 0, None)
+    i, j, k = np.meshgrid(*[np.arange(m, dtype=np.float32)] * 3, indexing="ij")
+    flame = np.clip(1.2 - np.sqrt((i - 2) ** 2 + (j - 2) ** 2 + (k - 1.5) ** 2) / 2.5, 0, None)
+    grids = []
+    for name, a, ijk in (("density", smoke, (0, 0, 0)), ("flame", flame, (2, 3, 1))):
+        g = vdb.FloatGrid(0.0)
+        g.name = name
+        g.gridClass = vdb.GridClass.FOG_VOLUME
+        g.transform = vdb.createLinearTransform(voxelSize=0.12)
+        g.copyFromArray(a.astype(np.float32), ijk=ijk, tolerance=0.0)
+        grids.append(g)
+    vdb.write(str(path), grids=grids)
+
+
+@pytest.mark.parametrize("mode,rotated", [("blackbody", False), ("color", True)])
+def test_built_fire_renders_and_exports_as_parsed(mode, rotated, tmp_path):
+    # a fire (a grid volume with an emission grid) goes through the builder
+    # too: missing() names nothing and the pixels and exported files are
+    # the reader's, bit for bit
+    if not w.has_openvdb():
+        pytest.skip("libwisp built without OpenVDB")
+    _fire_vdb(tmp_path / "fire.vdb")
+    c, sn = math.cos(0.4), math.sin(0.4)
+    m = ([[c, -sn, 0, 0.2], [sn, c, 0, -0.1], [0, 0, 1, 0.3], [0, 0, 0, 1]] if rotated else
+         [[1.5, 0, 0, -0.6], [0, 1.2, 0, -0.5], [0, 0, 1.3, 0.1], [0, 0, 0, 1]])
+    eg = volumes.emission_grid("flame", mode, temperature=1400.0, intensity=0.7,
+                               color=(1.0, 0.4, 0.1), strength=3.0)
     d = _description()
+    opt = {"absorption": [0.5, 0.5, 0.5], "scattering": [0.4, 0.4, 0.4]}
+    d["volumes"] = [volumes.grid_volume("fire", str(tmp_path / "fire.vdb"), "density", 1.0, opt,
+                                        m, emission=eg)]
+    assert "emission_grid" in d["volumes"][0] and ("transform" in d["volumes"][0]) == rotated
     assert build.missing(d) == []
-    d["volumes"][0]["emission_grid"] = {"grid": "flame", "mode": "blackbody"}
-    assert build.missing(d) == ["volumes[0].emission_grid"]
-    with pytest.raises(RuntimeError, match="cannot take volumes.0..emission_grid"):
-        build.scene(w, w.default_context(), d)
+    built, parsed = _pair(d)
+    a, b = w.render(parsed), w.render(built)
+    assert (a == b).all(), "largest difference %g" % abs(a - b).max()
+    d0 = dict(d, volumes=[{k: x for k, x in d["volumes"][0].items() if k != "emission_grid"}])
+    glow = a - w.render(w.Scene(d0))
+    assert glow[..., 0].max() > 0.02 and glow[..., 0].max() > glow[..., 2].max(), glow.max()
+    note = build.library_scene(w, w.default_context(), d)[1]
+    assert note == ""
+    os.makedirs(tmp_path / "a")
+    os.makedirs(tmp_path / "b")
+    w.export_pov(parsed, str(tmp_path / "a" / "s.pov"), res=10)
+    w.export_pov(built, str(tmp_path / "b" / "s.pov"), res=10)
+    fa = sorted(os.listdir(tmp_path / "a"))
+    assert fa == sorted(os.listdir(tmp_path / "b")) and "s_fire_emission.df3" in fa, fa
+    for f in fa:
+        ta = open(tmp_path / "a" / f, "rb").read()
+        tb = open(tmp_path / "b" / f, "rb").read()
+        if f.endswith(".pov"):  # the first two lines: the date and the source
+            ta, tb = ta.split(b"\n", 2)[2], tb.split(b"\n", 2)[2]
+        assert ta == tb, f
 
 
 def test_bad_value_is_the_library_s_message():

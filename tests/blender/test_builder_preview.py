@@ -2,9 +2,12 @@
 the scene builder (the add-on's core/build.py), no scene JSON: the peer is
 what the add-on did before, the same scene description read by the
 library's JSON reader (wisp.Scene(description)).  Same bits: the preview's
-pixels in every light mode and every exported file are identical, tolerance 0.  (A fire's emission grid has no builder call
-yet; test_sim_volumes renders it through the reader, with a warning.)"""
+pixels in every light mode and every exported file are identical, tolerance 0.  Then a
+fire: a Volume object reading a .vdb made with Debian's python3-openvdb,
+its flame grid the emission grid, previews through the builder too (no
+note of the reader), bit for bit as the reader's picture."""
 import os
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -81,4 +84,64 @@ T.check(fa == fb and len(fa) == 2, "the same files: %s" % fb)
 for f in fa:
     T.check(open(os.path.join(a, f), "rb").read() == open(os.path.join(b, f), "rb").read(),
             "%s: identical bytes" % f)
+
+# A fire: the user's .vdb with a flame grid, previewed through the builder.
+WRITER = """
+import sys, numpy as np, pyopenvdb as vdb
+n = 14
+i = np.arange(n, dtype=np.float32)
+X, Y, Z = np.meshgrid(i, i, i, indexing="ij")
+c = (n - 1) / 2.0
+smoke = np.clip(1 - np.sqrt((X - c) ** 2 + (Y - c) ** 2 + (Z - c) ** 2) / (n / 2), 0, None)
+m = 7
+j = np.arange(m, dtype=np.float32)
+X, Y, Z = np.meshgrid(j, j, j, indexing="ij")
+flame = np.clip(1.2 - np.sqrt((X - 3) ** 2 + (Y - 3) ** 2 + (Z - 2) ** 2) / 3, 0, None)
+grids = []
+for name, a, ijk in (("density", 0.8 * smoke, (-7, -7, 0)), ("flame", flame, (-3, -4, 1))):
+    g = vdb.FloatGrid(0.0)
+    g.name = name
+    g.gridClass = vdb.GridClass.FOG_VOLUME
+    g.transform = vdb.createLinearTransform(voxelSize=0.08)
+    g.copyFromArray(a.astype(np.float32), ijk=ijk, tolerance=0)
+    grids.append(g)
+vdb.write(sys.argv[1], grids=grids)
+"""
+vpath = os.path.join(T.TMP, "fire.vdb")
+env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+res = subprocess.run(["/usr/bin/python3", "-c", WRITER, vpath], capture_output=True, text=True,
+                     env=env)
+T.check(res.returncode == 0, "Debian's python3-openvdb writes the fire's .vdb (%s)"
+        % res.stderr.strip()[-300:])
+ob.hide_render = True
+vol = bpy.data.volumes.new("user_fire")
+vol.filepath = vpath
+uob = bpy.data.objects.new("user_fire", vol)
+uob.rotation_euler = (0.0, 0.0, 0.5)  # a turned fire: the flame is placed as the smoke is
+uob.scale = (3.0, 3.0, 3.0)
+sc.collection.objects.link(uob)
+vol.grids.load()
+uob.wisp_grid.enabled = True
+uob.wisp_grid.emission_grid = "flame"
+uob.wisp_grid.temperature = 3000.0
+uob.wisp_grid.density = 1.5
+uob.wisp.scattering = 0.0  # sooty smoke that only absorbs: the flame's own light
+uob.wisp.absorption = 1.0
+st.preview_light = "single"
+dg = bpy.context.evaluated_depsgraph_get()
+doc = scene_dict.scene_dict(sc, dg, 32, 20, 1, sky_light=True)
+T.check([v["name"] for v in doc["volumes"] if "emission_grid" in v] == ["user_fire"],
+        "the fire's flame is an emission grid: %s" % [v["name"] for v in doc["volumes"]])
+T.check(build.missing(doc) == [], "the builder takes the fire (%s)" % build.missing(doc))
+with w.Context() as ctx:
+    T.check(build.library_scene(w, ctx, doc)[1] == "", "no note: the fire is not read by the reader")
+T.check(bpy.ops.wisp.render_preview(percentage=100) == {"FINISHED"}, "Render preview, fire")
+px = np.empty(32 * 20 * 4, np.float32)
+bpy.data.images["wisp preview"].pixels.foreach_get(px)
+want = reader_pixels(doc, dg)
+rgb = want.reshape(20, 32, 4)[:, :, :3]
+T.check((rgb[..., 0] - rgb[..., 2]).max() > 0.3, "the reader's fire glows orange (red - blue "
+        "%.3f)" % (rgb[..., 0] - rgb[..., 2]).max())
+T.check((px == want).all(), "fire: the builder's preview is the reader's, bit for bit "
+        "(largest difference %g)" % np.abs(px - want).max())
 T.done()

@@ -2,16 +2,14 @@
 plain data) made a committed library scene through the library's scene
 builder (wisp.Scene.create and its setters), one call per part: camera,
 image and its view, background and ambient, lights, the march settings,
-the sky light, and each volume with its optics.  No scene JSON is written
-or parsed: each value goes to the builder call that checks it, and a bad
-one fails with the library's message naming the call and the field.
+the sky light, and each volume with its optics and, for a fire, its
+emission grid.  No scene JSON is written or parsed: each value goes to the
+builder call that checks it, and a bad one fails with the library's
+message naming the call and the field.
 
-What the builder cannot take is listed by missing(description).  Today
-that is one key: a grid volume's "emission_grid" (a fire's flame grid
-read from the user's .vdb), for which wisp.h has no builder or volume
-call; library_scene() then reads the description with the library's
-scene reader instead, and says so, so that a fire still renders as it did
-(the Blender layer shows the note as a WARNING)."""
+missing(description) names what the builder cannot take: nothing today
+(library_scene() keeps the scene reader as the way for a key named
+there)."""
 
 from .volumes import make_volume
 
@@ -20,11 +18,8 @@ _OPTICS = ("absorption", "scattering", "emission", "extinction", "phase")
 
 def missing(d):
     """The keys of description d the library's builder cannot take, as a
-    list of scene-format paths ([] when it takes them all): a grid
-    volume's emission_grid, which wisp.h has no builder or volume call
-    for."""
-    return ["volumes[%d].emission_grid" % i for i, v in enumerate(d.get("volumes", ()))
-            if "emission_grid" in v]
+    list of scene-format paths: [], as it takes them all."""
+    return []
 
 
 def _grid_volume(w, ctx, v):
@@ -42,6 +37,31 @@ def _grid_volume(w, ctx, v):
         b = v["bounds"]
         return w.Volume("grid", params=v.get("params"), bounds=(b["min"], b["max"]),
                         bounds_shape=b.get("shape", "box"), grid=g, transform=m, context=ctx)
+    finally:
+        g.close()
+
+
+def _emission_volume(w, ctx, v, vol):
+    """The emission grid of grid volume v (its "emission_grid" of v["file"])
+    for the committed library volume vol: its own OpenVDB bounds moved and
+    stretched as v's bounds move and stretch v's grid (the smoke grid's
+    bounds to vol's, as vol keeps them), sampled by vol's "interpolate",
+    not committed: Scene.set_volume_emission places it as vol is and
+    commits it."""
+    own = w.Grid.read_vdb(v["file"], v.get("grid", "density"), context=ctx)
+    try:
+        gmin, gmax = own.bounds
+    finally:
+        own.close()
+    g = w.Grid.read_vdb(v["file"], v["emission_grid"]["grid"], context=ctx)
+    try:
+        emin, emax = g.bounds
+        mn, mx = vol.bounds
+        k = [(mx[a] - mn[a]) / (gmax[a] - gmin[a]) for a in range(3)]
+        lo = [mn[a] + (emin[a] - gmin[a]) * k[a] for a in range(3)]
+        hi = [mn[a] + (emax[a] - gmin[a]) * k[a] for a in range(3)]
+        return w.Volume("grid", params={"interpolate": vol.get_param("interpolate")},
+                        bounds=(lo, hi), grid=g, context=ctx, commit=False)
     finally:
         g.close()
 
@@ -91,6 +111,13 @@ def scene(w, ctx, d):
         except Exception:
             vol.close()
             raise
+        if "emission_grid" in v:
+            em = _emission_volume(w, ctx, v, vol)
+            try:
+                s.set_volume_emission(v["name"], em, **v["emission_grid"])
+            except Exception:
+                em.close()
+                raise
     return s.commit()
 
 
