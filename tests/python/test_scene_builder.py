@@ -42,8 +42,8 @@ UNREACHABLE = {
                  "and 5%, are the reader's; a builder caller states bounds",
     "cloud_layer": "a cloud layer's weather map PNG and region are read by scene_layer.c; "
                    "wisp_volume_set_grid takes the map, the region's reading is not retyped here",
-    "vdb": "a grid of a .vdb with its own placement (not in these scenes)",
-    "emission_grid": "the fire's second grid: no public call sets a volume's emitter",
+    "vdb": "a grid of a .vdb with its own placement (not in these scenes; a fire's smoke and "
+           "flame grids are built and compared in test_scene_builder_fire.py)",
 }
 LEFT_OUT = {
     "cloud_altocumulus": "shape.generate", "cloud_cumulonimbus": "shape.generate",
@@ -60,8 +60,6 @@ def _unreachable(doc):
             return "shape.generate"
         if v.get("model") == "cloud_layer":
             return "cloud_layer"
-        if "emission_grid" in v:
-            return "emission_grid"
         if str(v.get("file", "")).lower().endswith(".vdb"):
             return "vdb"
         if "bounds" not in v:
