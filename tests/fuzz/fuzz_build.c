@@ -110,6 +110,7 @@ static void setters_fail(wisp_context *ctx, wisp_scene *s)
                         wisp_scene_set_march(s, NULL), wisp_scene_add_solid(s, &solid),
                         wisp_scene_set_sky(s, &sky), wisp_scene_set_sky_scale(s, 1),
                         wisp_scene_set_sky_light(s, 0), wisp_scene_set_view(s, 0, 0),
+                        wisp_scene_set_volume_emission(s, "volume0", NULL, NULL),
                         wisp_scene_commit(s)};
     for (size_t i = 0; i < sizeof st / sizeof st[0]; i++) {
         FUZZ_ASSERT(st[i] != WISP_STATUS_OK);
