@@ -790,9 +790,9 @@ typedef enum wisp_integrator {
  * 6 m from the origin, fov 40; a builder scene is not framed for you).
  * Each setter replaces its part (add_volume and add_solid append); values
  * are checked as the reader checks the same keys (the reader calls the same
- * checks for the camera, the lights, the optics, the march settings, the
- * solids, the sky and the view; the image size is the exception, whose
- * file limits are 16384 a side and 4096 samples), a
+ * checks for the camera, the lights, the optics, the emission grid, the
+ * march settings, the solids, the sky and the view; the image size is the
+ * exception, whose file limits are 16384 a side and 4096 samples), a
  * failed call changes nothing and its message names the call and the field
  * ("wisp_scene_set_march: table_res: 1 is below the minimum 2").  The
  * descriptors' fields are named as the scene file's keys

@@ -433,18 +433,47 @@ static wisp_status read_optics(const json_reader *r, const cJSON *jo, const char
     return read_phase(r, jp, p, &o->phase);
 }
 
+/* The emission grid's volume ev: grid grid_name of the volume's file jf,
+ * sampled as the volume is, its OpenVDB bounds mapped as the volume's
+ * grid's are (gmin..gmax to mn..mx), placed and committed. */
+static wisp_status read_emission_volume(const json_reader *r, const cJSON *jf, const char *path,
+                                        const char *grid_name, const scene_volume *sv,
+                                        wisp_volume *ev, const double gmin[3],
+                                        const double gmax[3], const double mn[3],
+                                        const double mx[3])
+{
+    wisp_status st;
+    char p[JR_PATH_MAX];
+    double imode = 1.0;
+    if (volume_get_param(sv->volume, "interpolate", &imode) == WISP_STATUS_OK &&
+        (st = volume_set_param(ev, "interpolate", imode)))
+        return lib_fail(r, st, path);
+    int have = 0;
+    double emin[3], emax[3];
+    jr_path_key(p, path, "grid");
+    if ((st = read_grid_file(r, jf, p, grid_name, 0, ev, &have, emin, emax)))
+        return st;
+    for (int a = 0; a < 3; a++) {
+        /* the affine map that took the volume's own grid bounds to its bounds */
+        double k = (mx[a] - mn[a]) / (gmax[a] - gmin[a]);
+        emin[a] = mn[a] + (emin[a] - gmin[a]) * k;
+        emax[a] = mn[a] + (emax[a] - gmin[a]) * k;
+    }
+    /* the flame sits in the volume's own frame, placed as the volume is */
+    double pm[16];
+    volume_get_transform(sv->volume, pm);
+    if ((st = volume_set_bounds(ev, emin, emax, WISP_BOUNDS_BOX)) ||
+        (st = volume_set_transform(ev, pm)) || (st = volume_commit(ev)))
+        return lib_fail(r, st, path);
+    return WISP_STATUS_OK;
+}
+
 /* "emission_grid": fire, a second grid of the volume's .vdb that emits
  * (emitter.h): {"grid": name, "mode": "blackbody" | "color", then
  * "temperature", "intensity", "tint" (blackbody) or "color", "strength"
  * (color)}.  The grid is read as the volume's is, and placed as the
  * volume's grid is placed: its own OpenVDB bounds, moved and stretched as
  * the volume's explicit "bounds" move and stretch the volume's grid. */
-static wisp_status read_emission_volume(const json_reader *r, const cJSON *jf, const char *path,
-                                        const char *grid_name, const scene_volume *sv,
-                                        wisp_volume *ev, const double gmin[3],
-                                        const double gmax[3], const double mn[3],
-                                        const double mx[3]);
-
 static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, const char *path,
                                       const cJSON *jf, const char *model, wisp_scene *s,
                                       size_t index, const double gmin[3], const double gmax[3],
@@ -536,41 +565,6 @@ static wisp_status read_emission_grid(const json_reader *r, const cJSON *je, con
     if (st)
         volume_destroy(ev);
     return st;
-}
-
-/* The emission grid's volume ev: grid grid_name of the volume's file jf,
- * sampled as the volume is, its OpenVDB bounds mapped as the volume's
- * grid's are (gmin..gmax to mn..mx), placed and committed. */
-static wisp_status read_emission_volume(const json_reader *r, const cJSON *jf, const char *path,
-                                        const char *grid_name, const scene_volume *sv,
-                                        wisp_volume *ev, const double gmin[3],
-                                        const double gmax[3], const double mn[3],
-                                        const double mx[3])
-{
-    wisp_status st;
-    char p[JR_PATH_MAX];
-    double imode = 1.0;
-    if (volume_get_param(sv->volume, "interpolate", &imode) == WISP_STATUS_OK &&
-        (st = volume_set_param(ev, "interpolate", imode)))
-        return lib_fail(r, st, path);
-    int have = 0;
-    double emin[3], emax[3];
-    jr_path_key(p, path, "grid");
-    if ((st = read_grid_file(r, jf, p, grid_name, 0, ev, &have, emin, emax)))
-        return st;
-    for (int a = 0; a < 3; a++) {
-        /* the affine map that took the volume's own grid bounds to its bounds */
-        double k = (mx[a] - mn[a]) / (gmax[a] - gmin[a]);
-        emin[a] = mn[a] + (emin[a] - gmin[a]) * k;
-        emax[a] = mn[a] + (emax[a] - gmin[a]) * k;
-    }
-    /* the flame sits in the volume's own frame, placed as the volume is */
-    double pm[16];
-    volume_get_transform(sv->volume, pm);
-    if ((st = volume_set_bounds(ev, emin, emax, WISP_BOUNDS_BOX)) ||
-        (st = volume_set_transform(ev, pm)) || (st = volume_commit(ev)))
-        return lib_fail(r, st, path);
-    return WISP_STATUS_OK;
 }
 
 static wisp_status read_volume(const json_reader *r, const cJSON *jv, const char *path, wisp_scene *s,
