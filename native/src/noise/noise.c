@@ -305,19 +305,8 @@ static inline float fractal_k(const noise_tables *t, wisp_noise_basis b, int abs
         return noise_avx2_improved_fractal1(t, absval, x, y, z, n, frac, lacunarity, gain);
 #endif
     float lv[8];
-    if (octave_lanes(t, b, n + (frac > 0.0f), x, y, z, lacunarity, lv)) {
-        /* The sum below, term for term. */
-        float sum = 0.0f, amp = 1.0f;
-        for (int i = 0; i < n; i++) {
-            sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
-            amp *= gain;
-        }
-        if (frac > 0.0f)
-            sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
-        if (!(fabsf(sum) <= FLT_MAX))
-            sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
-        return sum;
-    }
+    if (octave_lanes(t, b, n + (frac > 0.0f), x, y, z, lacunarity, lv))
+        return octave_lane_sum(lv, n, frac, gain, absval); /* the sum below, term for term */
     float sum = 0.0f, amp = 1.0f, freq = 1.0f;
     for (int i = 0; i < n; i++) {
         float v = basis_k(t, b, x * freq, y * freq, z * freq);

@@ -109,16 +109,7 @@ __attribute__((target("avx2"))) float noise_avx2_improved_fractal1(const noise_t
     if (avx2_needs_wrap(px, py, pz))
         AVX2_WRAP(px, py, pz);
     _mm256_storeu_ps(lv, avx2_improved(t, px, py, pz));
-    float sum = 0.0f, amp = 1.0f;
-    for (int i = 0; i < n; i++) {
-        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
-        amp *= gain;
-    }
-    if (frac > 0.0f)
-        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
-    if (!(fabsf(sum) <= FLT_MAX))
-        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
-    return sum;
+    return octave_lane_sum(lv, n, frac, gain, absval);
 }
 
 /* The octaves a pipelined fractal takes at most (the API allows 16 and a

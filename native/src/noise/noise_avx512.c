@@ -266,16 +266,7 @@ __attribute__((target(AVX512VL_TARGET))) float noise_avx512_improved_fractal1_vl
     float lv[8];
     perm512 p = avx512_perm(t);
     _mm256_storeu_ps(lv, avx512vl_improved(&p, px, py, pz));
-    float sum = 0.0f, amp = 1.0f;
-    for (int i = 0; i < n; i++) {
-        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
-        amp *= gain;
-    }
-    if (frac > 0.0f)
-        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
-    if (!(fabsf(sum) <= FLT_MAX))
-        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
-    return sum;
+    return octave_lane_sum(lv, n, frac, gain, absval);
 }
 
 _Static_assert(NOISE_CHUNK == 16, "the AVX-512 chunk kernel is one 16-lane vector");
@@ -317,16 +308,7 @@ __attribute__((target(AVX512_TARGET))) float noise_avx512_improved_fractal1(
         AVX512_WRAP(px, py, pz);
     perm512 p = avx512_perm(t);
     _mm512_storeu_ps(lv, avx512_improved(&p, px, py, pz));
-    float sum = 0.0f, amp = 1.0f;
-    for (int i = 0; i < n; i++) {
-        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
-        amp *= gain;
-    }
-    if (frac > 0.0f)
-        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
-    if (!(fabsf(sum) <= FLT_MAX))
-        sum = isnan(sum) ? 0.0f : copysignf(FLT_MAX, sum);
-    return sum;
+    return octave_lane_sum(lv, n, frac, gain, absval);
 }
 
 __attribute__((target(AVX512_TARGET))) void noise_avx512_improved_fractal_batch(

@@ -231,6 +231,22 @@ NOISE_INLINE float finite_or_max(float s)
     return s;
 }
 
+/* The fractal sum of octaves already evaluated, one per lane: lv[i] is
+ * octave i's basis value (lv[n] the fractional last octave's when frac >
+ * 0), added term for term in the order of the single-point fractal so the
+ * bits are its bits; absval sums |v| (turbulence). */
+NOISE_INLINE float octave_lane_sum(const float *lv, int n, float frac, float gain, int absval)
+{
+    float sum = 0.0f, amp = 1.0f;
+    for (int i = 0; i < n; i++) {
+        sum += amp * (absval ? fabsf(lv[i]) : lv[i]);
+        amp *= gain;
+    }
+    if (frac > 0.0f)
+        sum += frac * amp * (absval ? fabsf(lv[n]) : lv[n]);
+    return finite_or_max(sum);
+}
+
 /* ---- chunks -------------------------------------------------------------
  *
  * The batch forms work on chunks of NOISE_CHUNK points held as three
