@@ -15,10 +15,19 @@
 
 /* Whether any majorant cell within one cell of p is live: a node there
  * can be read by a trilinear lookup from a point with density. */
+static int node_cell(float f, int n)
+{
+    /* clamped in float before the cast: past -2 or n + 1 every neighbour is
+     * outside the grid anyway, and a node of bounds far larger than their
+     * cells (or a NaN) would overflow int */
+    return !(f >= -2.0f) ? -2 : f > (float)n + 1.0f ? n + 1 : (int)f;
+}
+
 static int node_live(const march_majorant *m, vec3 p)
 {
-    int c[3] = {(int)((p.x - m->box.min.x) * m->inv_cell.x), (int)((p.y - m->box.min.y) * m->inv_cell.y),
-                (int)((p.z - m->box.min.z) * m->inv_cell.z)};
+    int c[3] = {node_cell((p.x - m->box.min.x) * m->inv_cell.x, m->n[0]),
+                node_cell((p.y - m->box.min.y) * m->inv_cell.y, m->n[1]),
+                node_cell((p.z - m->box.min.z) * m->inv_cell.z, m->n[2])};
     for (int dz = -1; dz <= 1; dz++)
         for (int dy = -1; dy <= 1; dy++)
             for (int dx = -1; dx <= 1; dx++) {

@@ -20,7 +20,7 @@
 typedef struct noise_tables {
     uint32_t seed;
     uint8_t perm[512];                       /* permutation, duplicated */
-    /* (hnoise, additive) Zero padding right after perm, so the AVX2 kernel
+    /* Zero padding right after perm, so the AVX2 kernel
      * may read perm[i], perm[i + 1] (and two bytes it ignores) as one 32-bit
      * word for any i <= 511: one gather fetches both of a pair. */
     uint8_t perm_tail[4];
@@ -47,7 +47,7 @@ typedef struct noise_tables {
 
 #define NOISE_SIMD_BASE 0
 #define NOISE_SIMD_AVX2 1
-/* (hnoise, additive) AVX-512 F+BW+VBMI+VL: improved noise looks perm up in
+/* AVX-512 F+BW+VBMI+VL: improved noise looks perm up in
  * registers instead of gathering; the other bases run their AVX2 kernels.
  * WISP_NOISE_SIMD=1 caps the level at AVX2. */
 #define NOISE_SIMD_AVX512 2
