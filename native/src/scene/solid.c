@@ -208,7 +208,11 @@ vec3 solid_pigment(const scene_solid *s, vec3 p, vec3 n)
      * lying on tile boundaries do not flicker. */
     vec3 q = v3_madd(p, n, -1e-4f * size);
     vec3 c = texture_checker(q.x / size, q.y / size, 1.0f, m->color1, m->color2);
-    if (((long)floorf(q.z / size)) & 1)
+    /* the layer's parity in double, as texture2d_checker takes its own: the
+     * same answer as an integer cast wherever one is defined, and even (no
+     * swap) for an infinite or NaN hit point, which the cast is not */
+    double layer = floor((double)(q.z / size));
+    if (isfinite(layer) && floor(layer * 0.5) != layer * 0.5)
         c = texture_checker(q.x / size + 1.0f, q.y / size, 1.0f, m->color1, m->color2);
     return c;
 }
