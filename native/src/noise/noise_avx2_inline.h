@@ -157,10 +157,10 @@ AVX2_INLINE __m256 avx2_improved(const noise_tables *t, __m256 x, __m256 y, __m2
     __m256i ib = _mm256_add_epi32(zy, _mm256_and_si256(_mm256_srli_epi32(pX, 8), m255));
     /* each gather reads two entries: keep the first (avx2_row wants the
      * 16 bits zero-extended) */
-    const int *h4 = (const int *)(const void *)t->hash4;
+    const int *rows = (const int *)(const void *)t->hash4;
     const __m256i lo16 = _mm256_set1_epi32(0xffff);
-    return avx2_improved_rows(x, y, z, _mm256_and_si256(_mm256_i32gather_epi32(h4, ia, 2), lo16),
-                              _mm256_and_si256(_mm256_i32gather_epi32(h4, ib, 2), lo16));
+    return avx2_improved_rows(x, y, z, _mm256_and_si256(_mm256_i32gather_epi32(rows, ia, 2), lo16),
+                              _mm256_and_si256(_mm256_i32gather_epi32(rows, ib, 2), lo16));
 }
 
 /* The same table reads in scalar code, for the batch loops: lane l's cell
