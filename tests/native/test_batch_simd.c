@@ -350,7 +350,7 @@ static int bench(void)
         gy[i] = check_rng_range(&rng, -1.0f, 1.0f);
         gz[i] = check_rng_range(&rng, -1.0f, 1.0f);
     }
-    noise_tables_init(&t, 0);
+    noise_tables_init(&t, 0, 1);
     const int best = t.simd;
     wisp_context *ctx = NULL;
     if (wisp_context_create(&ctx) != WISP_STATUS_OK)
@@ -430,7 +430,7 @@ int main(int argc, char **argv)
 
     /* The dispatch picks AVX2 exactly when the CPU has it (x86). */
     unsetenv("WISP_NOISE_SIMD");
-    noise_tables_init(&t, 1234567u);
+    noise_tables_init(&t, 1234567u, 1);
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
     {
@@ -448,11 +448,13 @@ int main(int argc, char **argv)
     printf("dispatched batch kernels: %s\n", path_names[best]);
     setenv("WISP_NOISE_SIMD", "0", 1);
     noise_tables t0;
-    noise_tables_init(&t0, 1234567u);
+    noise_tables_init(&t0, 1234567u, 1);
     CHECK(t0.simd == NOISE_SIMD_BASE); /* the environment forces the fallback */
+    noise_tables_release(&t0);
     setenv("WISP_NOISE_SIMD", "1", 1);
-    noise_tables_init(&t0, 1234567u);
+    noise_tables_init(&t0, 1234567u, 1);
     CHECK(t0.simd == (best < NOISE_SIMD_AVX2 ? best : NOISE_SIMD_AVX2)); /* caps at AVX2 */
+    noise_tables_release(&t0);
     unsetenv("WISP_NOISE_SIMD");
 
     /* Improved noise's gradients, computed from the hash bits, are the 16
@@ -477,6 +479,13 @@ int main(int argc, char **argv)
     for (int level = best; level > NOISE_SIMD_BASE; level--)
         check_levels(&t, level, n, x, y, z, a, b);
     t.simd = best;
+    /* Tables made without improved noise's gradient rows: its AVX2 kernels
+     * give way to the portable ones, with the same bits. */
+    static noise_tables bare;
+    noise_tables_init(&bare, 1234567u, 0);
+    CHECK(bare.hash4 == NULL && bare.simd == best);
+    check_noise(&bare, best, n, x, y, z, a, b);
+    noise_tables_release(&bare);
 
     /* Models: points around the bounds [-1, 1]^3. */
     wisp_context *ctx = NULL;

@@ -162,7 +162,7 @@ static void check_tables(void)
     static noise_tables t;
     const uint32_t seeds[3] = {0, 1, 0xdeadbeefu};
     for (int s = 0; s < 3; s++) {
-        noise_tables_init(&t, seeds[s]);
+        noise_tables_init(&t, seeds[s], 1);
         int seen[256] = {0}, dup_ok = 1;
         for (int i = 0; i < 256; i++) {
             seen[t.perm[i]]++;
@@ -195,14 +195,62 @@ static void check_tables(void)
         /* 262144 uniform values on [-1, 1]: sd of the mean 0.0011. */
         CHECK_NEAR(mean, 0.0, 0.006);
         CHECK(lo < -0.999f && hi > 0.999f);
+        noise_tables_release(&t);
     }
+}
+
+/* The gradient-row table of a seed, as noise.h defines it, against the
+ * shared one: the tables of one seed share a single table; a seed beyond
+ * the cache's slots, and a seed whose slot was taken over and built again,
+ * still read exactly the definition. */
+static int hash4_matches(const noise_tables *t)
+{
+    for (int Z = 0; Z < 256; Z++)
+        for (int A = 0; A < 512; A++) {
+            unsigned want = 0;
+            if (A < 511) {
+                const uint8_t *c0 = t->perm + t->perm[A] + Z, *c1 = t->perm + t->perm[A + 1] + Z;
+                want = (unsigned)((c0[0] & 15) | (c0[1] & 15) << 4 | (c1[0] & 15) << 8 |
+                                  (c1[1] & 15) << 12);
+            }
+            if (t->hash4[Z * 512 + A] != want)
+                return 0;
+        }
+    return 1;
+}
+
+static void check_shared_rows(void)
+{
+    enum { N = 12 }; /* more seeds than the cache has slots */
+    static noise_tables t[N], again;
+    int ok = 1;
+    for (int i = 0; i < N; i++) {
+        noise_tables_init(&t[i], 900u + (uint32_t)i, 1);
+        ok &= t[i].hash4 != NULL && hash4_matches(&t[i]);
+    }
+    CHECK(ok);
+    noise_tables_init(&again, 900u, 1);
+    CHECK(again.hash4 == t[0].hash4); /* one table per seed */
+    noise_tables_release(&again);
+    for (int i = 0; i < N; i++)
+        noise_tables_release(&t[i]);
+    CHECK(t[0].hash4 == NULL);
+    /* every slot free: new seeds take them over and build their own rows */
+    ok = 1;
+    for (int i = 0; i < N; i++) {
+        noise_tables_init(&t[i], 5000u + (uint32_t)i, 1);
+        ok &= t[i].hash4 != NULL && hash4_matches(&t[i]);
+    }
+    CHECK(ok);
+    for (int i = 0; i < N; i++)
+        noise_tables_release(&t[i]);
 }
 
 /* Statistics of improved noise over 10^6 random points. */
 static void check_improved_stats(void)
 {
     static noise_tables t;
-    noise_tables_init(&t, 42);
+    noise_tables_init(&t, 42, 1);
     double sum = 0.0;
     float lo = 0.0f, hi = 0.0f;
     for (int i = 0; i < 1000000; i++) {
@@ -224,7 +272,7 @@ static void check_improved_stats(void)
 static void check_ranges(void)
 {
     static noise_tables t;
-    noise_tables_init(&t, 7);
+    noise_tables_init(&t, 7, 1);
     int ok85 = 1, okf1 = 1, okf2 = 1, okturb = 1, lip = 1;
     for (int i = 0; i < 100000; i++) {
         vec3 p = v3(check_rng_range(&rng, -50, 50), check_rng_range(&rng, -50, 50),
@@ -298,7 +346,7 @@ static double ref_gradient_noise(const noise_tables *t, int improved, double x, 
 static void check_gradient_reference(void)
 {
     static noise_tables t;
-    noise_tables_init(&t, 4242);
+    noise_tables_init(&t, 4242, 1);
     double worst02 = 0.0, worst85 = 0.0;
     for (int i = 0; i < 20000; i++) {
         vec3 p = v3(check_rng_range(&rng, -300, 300), check_rng_range(&rng, -300, 300),
@@ -360,7 +408,7 @@ static void check_worley_reference(void)
 {
     static noise_tables t;
     const uint32_t seed = 77;
-    noise_tables_init(&t, seed);
+    noise_tables_init(&t, seed, 1);
     int n = 100000, miss1 = 0, miss2 = 0;
     double worst = 0.0;
     for (int i = 0; i < n; i++) {
@@ -388,7 +436,7 @@ static void check_worley_reference(void)
 static void check_lattice(void)
 {
     static noise_tables t;
-    noise_tables_init(&t, 2007);
+    noise_tables_init(&t, 2007, 1);
     int exact = 1, periodic = 1;
     for (int i = 0; i < 20000; i++) {
         int x = (int)(check_rng_next(&rng) % 400) - 200,
@@ -419,7 +467,7 @@ static void check_lattice(void)
 static void check_fractal_closed_form(void)
 {
     static noise_tables t;
-    noise_tables_init(&t, 5);
+    noise_tables_init(&t, 5, 1);
     for (int b = 0; b < N_BASES; b++) {
         wisp_noise_basis bb = (wisp_noise_basis)b;
         vec3 p = v3(1.37f, -2.71f, 0.577f);
@@ -659,6 +707,7 @@ int main(int argc, char **argv)
     }
     check_reference(ctx);
     check_tables();
+    check_shared_rows();
     check_golden(ctx);
     check_improved_stats();
     check_ranges();

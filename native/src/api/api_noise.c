@@ -84,12 +84,17 @@ wisp_status wisp_noise_create(wisp_context *ctx, const wisp_noise_desc *desc, wi
                          "wisp_noise_create: cannot allocate %zu bytes of noise tables",
                          sizeof *n);
     n->desc = *desc;
-    noise_tables_init(&n->tables, desc->seed);
+    noise_tables_init(&n->tables, desc->seed, desc->basis == WISP_NOISE_IMPROVED);
     *out = n;
     return WISP_STATUS_OK;
 }
 
-void wisp_noise_destroy(wisp_noise *noise) { free(noise); }
+void wisp_noise_destroy(wisp_noise *noise)
+{
+    if (noise)
+        noise_tables_release(&noise->tables);
+    free(noise);
+}
 
 /* Extreme gains (valid, if absurd) overflow a sum: kept finite, as the
  * unrotated sums keep theirs. */

@@ -107,8 +107,8 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
         snprintf(err, errlen, "out of memory for the cloud noise tables");
         return WISP_STATUS_OUT_OF_MEMORY;
     }
-    noise_tables_init(&s->noise, (uint32_t)v->params[CP_SEED]);
     s->basis = (wisp_noise_basis)(int)v->params[CP_BASIS];
+    noise_tables_init(&s->noise, (uint32_t)v->params[CP_SEED], s->basis == WISP_NOISE_IMPROVED);
     s->amplitude = density_octave_amplitude(density_param(v, CP_OCTAVES), density_param(v, CP_GAIN));
     aabb b = v->bounds;
     vec3 half = v3_scale(v3_sub(b.max, b.min), 0.5f);
@@ -126,6 +126,7 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
         e.radii[1] = 0.7 * half.y;
         e.radii[2] = 0.5 * half.z;
         if (!shape_prim_from_public(&e, &s->fallback, err, errlen)) {
+            noise_tables_release(&s->noise);
             free(s);
             return WISP_STATUS_INVALID_ARGUMENT;
         }
@@ -155,6 +156,7 @@ static wisp_status cloud_commit(wisp_volume *v, char *err, size_t errlen)
     s->th_hi = fmaxf(s->th_lo + 1e-6f, th + soft);
     if (!cloud_build_reaches(s, v->bounds, grow)) {
         snprintf(err, errlen, "out of memory for the cloud's %zu primitive reaches", s->prim_count);
+        noise_tables_release(&s->noise);
         free(s);
         return WISP_STATUS_OUT_OF_MEMORY;
     }
@@ -167,6 +169,7 @@ static void cloud_release(wisp_volume *v)
 {
     cloud_state *s = v->state;
     if (s) {
+        noise_tables_release(&s->noise);
         free(s->reaches);
         free(s->cells);
     }

@@ -215,7 +215,7 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
         return WISP_STATUS_OUT_OF_MEMORY;
     }
     uint32_t seed = (uint32_t)v->params[LP_SEED];
-    noise_tables_init(&s->noise, seed);
+    noise_tables_init(&s->noise, seed, 1);
     s->amplitude = density_octave_amplitude(LAYER_OCTAVES, 0.5f);
     const vec3 size = v3_sub(v->bounds.max, v->bounds.min);
     const float cov = density_param(v, LP_COVERAGE);
@@ -244,6 +244,7 @@ static wisp_status layer_commit(wisp_volume *v, char *err, size_t errlen)
         free(s->weather);
         free(s->type);
         snprintf(err, errlen, "out of memory for the cloud layer's %d x %d maps", s->nx, s->ny);
+        noise_tables_release(&s->noise);
         free(s);
         return WISP_STATUS_OUT_OF_MEMORY;
     }
@@ -301,6 +302,7 @@ static void layer_release(wisp_volume *v)
 {
     layer_state *s = v->state;
     if (s) {
+        noise_tables_release(&s->noise);
         free(s->weather);
         free(s->type);
     }

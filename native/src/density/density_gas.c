@@ -130,8 +130,8 @@ static wisp_status gas_commit(wisp_volume *v, char *err, size_t errlen)
         snprintf(err, errlen, "out of memory for the gas noise tables");
         return WISP_STATUS_OUT_OF_MEMORY;
     }
-    noise_tables_init(&s->noise, (uint32_t)v->params[GP_SEED]);
     s->basis = (wisp_noise_basis)(int)v->params[GP_BASIS];
+    noise_tables_init(&s->noise, (uint32_t)v->params[GP_SEED], s->basis == WISP_NOISE_IMPROVED);
     s->amplitude = density_octave_amplitude(density_param(v, GP_OCTAVES), density_param(v, GP_GAIN));
     s->centre = v3_scale(v3_add(v->bounds.min, v->bounds.max), 0.5f);
     s->z0 = v->bounds.min.z;
@@ -143,7 +143,10 @@ static wisp_status gas_commit(wisp_volume *v, char *err, size_t errlen)
 
 static void gas_release(wisp_volume *v)
 {
-    free(v->state);
+    gas_state *s = v->state;
+    if (s)
+        noise_tables_release(&s->noise);
+    free(s);
     v->state = NULL;
 }
 

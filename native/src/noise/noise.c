@@ -24,6 +24,7 @@
  * intrinsics kernels (AVX2, AVX-512) spell out those same operations in that
  * order, changing only how table entries are fetched. */
 #include "noise_kernels.h"
+#include "noise_hash4.h"
 
 #include <stdlib.h>
 
@@ -76,7 +77,7 @@ static const uint8_t perlin_reference_perm[256] = {
 /* Stream tags, one per table, so the tables of one seed are independent. */
 enum { TAG_PERM = 0x70657231u, TAG_GRAD = 0x67726164u, TAG_LATTICE = 0x6c617474u };
 
-void noise_tables_init(noise_tables *t, uint32_t seed)
+void noise_tables_init(noise_tables *t, uint32_t seed, int improved)
 {
     memset(t, 0, sizeof *t);
     t->seed = seed;
@@ -100,12 +101,7 @@ void noise_tables_init(noise_tables *t, uint32_t seed)
         t->perm[i] = t->perm[i + 256] = p[i];
     for (int i = 0; i < 512; i++)
         t->perm32[i] = t->perm[i];
-    for (int Z = 0; Z < 256; Z++)
-        for (int A = 0; A < 511; A++) {
-            const uint8_t *c0 = t->perm + t->perm[A] + Z, *c1 = t->perm + t->perm[A + 1] + Z;
-            t->hash4[Z * 512 + A] = (uint16_t)((c0[0] & 15) | (c0[1] & 15) << 4 |
-                                               (c1[0] & 15) << 8 | (c1[1] & 15) << 12);
-        }
+    t->hash4 = improved ? noise_hash4_acquire(seed, t->perm) : NULL;
 
     /* Batch kernel level: the best the CPU runs, unless the environment
      * asks for the portable one (to compare the two end to end). */
@@ -152,6 +148,12 @@ void noise_tables_init(noise_tables *t, uint32_t seed)
         uint32_t h = stream_u32(seed, TAG_LATTICE, i);
         t->lattice[i] = (float)(h >> 8) * (2.0f / 16777215.0f) - 1.0f;
     }
+}
+
+void noise_tables_release(noise_tables *t)
+{
+    noise_hash4_release(t->hash4);
+    t->hash4 = NULL;
 }
 
 /* ---- helpers ----------------------------------------------------------- */
@@ -301,7 +303,7 @@ static inline float fractal_k(const noise_tables *t, wisp_noise_basis b, int abs
         return noise_avx512_improved_fractal1_vl(t, absval, x, y, z, n, frac, lacunarity, gain);
     if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX512 && n + (frac > 0.0f) <= 16)
         return noise_avx512_improved_fractal1(t, absval, x, y, z, n, frac, lacunarity, gain);
-    if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2 && n + (frac > 0.0f) <= 8)
+    if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2 && t->hash4 && n + (frac > 0.0f) <= 8)
         return noise_avx2_improved_fractal1(t, absval, x, y, z, n, frac, lacunarity, gain);
 #endif
     float lv[8];

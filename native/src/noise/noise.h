@@ -36,8 +36,12 @@ typedef struct noise_tables {
      * perm[perm[A + 1] + Z + 1] (A = 511: 0).  With A = perm[X] + Y and B =
      * perm[X + 1] + Y, a point's eight corner gradients are the nibbles of
      * hash4[Z * 512 + A] and hash4[Z * 512 + B]: the AVX2 kernels read 3
-     * table entries per point instead of 14 (256 KB, within the L2 cache). */
-    uint16_t hash4[256 * 512];
+     * table entries per point instead of 14 (256 KB, within the L2 cache).
+     * Shared by every table of the seed (noise_hash4.h).  NULL when
+     * noise_tables_init was told improved noise is not used, or when its
+     * memory could not be had; the AVX2 improved kernels then give way to
+     * the portable ones, and nothing else reads it. */
+    const uint16_t *hash4;
     /* Which batch kernels run: NOISE_SIMD_AVX512 or
      * NOISE_SIMD_AVX2 when the CPU has them, else NOISE_SIMD_BASE (portable C: SSE2 on x86-64).  Set by
      * noise_tables_init; WISP_NOISE_SIMD=0 in the environment forces BASE.
@@ -52,8 +56,14 @@ typedef struct noise_tables {
  * WISP_NOISE_SIMD=1 caps the level at AVX2. */
 #define NOISE_SIMD_AVX512 2
 
-/* Builds every table deterministically from seed. */
-void noise_tables_init(noise_tables *t, uint32_t seed);
+/* Builds every table deterministically from seed.  improved says whether
+ * improved noise will be evaluated: if not, hash4 is left NULL (it costs a
+ * 256 KB build for a seed not yet cached), and improved noise, should it
+ * be asked for anyway, runs on the portable kernels with the same bits.
+ * Each init is paired with one noise_tables_release, which gives back the
+ * shared hash4. */
+void noise_tables_init(noise_tables *t, uint32_t seed, int improved);
+void noise_tables_release(noise_tables *t);
 
 float noise_improved(const noise_tables *t, vec3 p);   /* Perlin 2002 */
 float noise_perlin1985(const noise_tables *t, vec3 p); /* Perlin 1985 */

@@ -47,7 +47,7 @@ static void chunk_basis(const noise_tables *t, wisp_noise_basis b, const float *
             return;
         }
 #endif
-        /* (at the AVX2 level noise_basis_batch does not come here) */
+        /* (at the AVX2 level with hash4, noise_basis_batch does not come here) */
         improved_chunk_base(t, x, y, z, out);
         return;
     case WISP_NOISE_PERLIN1985: CALL_CHUNK(perlin1985); return;
@@ -69,7 +69,7 @@ void noise_basis_batch(const noise_tables *t, wisp_noise_basis b, size_t n, cons
                        const float *y, const float *z, float *out)
 {
 #if NOISE_HAVE_AVX2
-    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2) {
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2 && t->hash4) {
         noise_avx2_improved_batch(t, n, x, y, z, out);
         return;
     }
@@ -99,7 +99,7 @@ static void fractal_batch(const noise_tables *t, wisp_noise_basis b, int absval,
         noise_avx512_improved_fractal_batch(t, absval, n, x, y, z, no, frac, lacunarity, gain, out);
         return;
     }
-    if (b == WISP_NOISE_IMPROVED && t->simd >= NOISE_SIMD_AVX2) {
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2 && t->hash4) {
         noise_avx2_improved_fractal_batch(t, absval, n, x, y, z, no, frac, lacunarity, gain, out);
         return;
     }

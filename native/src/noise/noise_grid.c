@@ -53,7 +53,7 @@ void noise_fractal_grid(const noise_tables *t, wisp_noise_basis b, wisp_noise_fr
     const int mode = f == WISP_FRACTAL_FBM ? 1 : f == WISP_FRACTAL_TURBULENCE ? 2 : 0;
     const int count = mode == 0 ? 1 : no + (frac > 0.0f);
     const size_t n[3] = {nx, ny, nz};
-    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2 && count >= 1 && count <= 32 &&
+    if (b == WISP_NOISE_IMPROVED && t->simd == NOISE_SIMD_AVX2 && t->hash4 && count >= 1 && count <= 32 &&
         grid_in_range(origin, step, n, count, mode == 0 ? 1.0f : lacunarity)) {
         noise_avx2_improved_grid(t, mode, origin, step, nx, ny, nz, no, frac, lacunarity, gain,
                                  out);
