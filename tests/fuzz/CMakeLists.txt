@@ -44,8 +44,12 @@ set(fuzz_extra_vdb ${CMAKE_CURRENT_SOURCE_DIR}/seeds/vdb)
 # The weather map target reads its own grey maps and every PNG layout.
 set(fuzz_extra_weather ${CMAKE_CURRENT_SOURCE_DIR}/seeds/weather ${CMAKE_CURRENT_SOURCE_DIR}/seeds/png)
 
+# fuzz_vdb's operator new, which throws above the memory ceiling
+# (fuzz_vdb_new.cpp says why), in its replay too: the same outcome for an
+# impossible claim in every build, ASan's included.
+set(fuzz_more_vdb fuzz_vdb_new.cpp)
 foreach(t ${WISP_FUZZ_TARGETS})
-  add_executable(fuzz_replay_${t} fuzz_${t}.c fuzz_replay.c)
+  add_executable(fuzz_replay_${t} fuzz_${t}.c fuzz_replay.c ${fuzz_more_${t}})
   target_compile_options(fuzz_replay_${t} PRIVATE -Wall -Wextra)
   target_include_directories(fuzz_replay_${t} PRIVATE ${WISP_PRIVATE_INCLUDE_DIRS})
   target_link_libraries(fuzz_replay_${t} PRIVATE wisp_static m)
@@ -170,17 +174,22 @@ if(WISP_FUZZ)
       # Linked by clang++, so that the executable carries UBSan's C++ runtime
       # (the module's -fsanitize=vptr checks call into it).
       set_target_properties(fuzz_vdb PROPERTIES LINKER_LANGUAGE CXX)
+      # The module's coverage callbacks (libFuzzer's __sancov_lowest_stack
+      # and the rest) resolve to the executable's: exported, as ASan's
+      # runtime would export them but a UBSan-only build does not.
+      set_target_properties(fuzz_vdb PROPERTIES ENABLE_EXPORTS ON)
     endif()
     add_test(NAME fuzz.run.${t}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_bounded.sh $<TARGET_FILE:fuzz_${t}> ${t}
               ${WISP_FUZZ_SECONDS} ${CMAKE_CURRENT_BINARY_DIR}/work/${t} ${CMAKE_CURRENT_SOURCE_DIR}
               ${fuzz_extra_${t}})
     math(EXPR fuzz_timeout "${WISP_FUZZ_SECONDS} + 120")
-    # fuzz.run.vdb is not in the bounded runs: OpenVDB trusts the size of a
-    # compressed chunk read from the file and allocates it with new[], which
-    # ASan reports as out of memory for a lie above 1 TiB (a normal build
-    # gets std::bad_alloc, which io_vdb.cpp catches), within seconds of
-    # fuzzing (docs/reliability.md).  Run it with ctest -L longrun.
+    # fuzz.run.vdb is not in the bounded runs: OpenVDB 10 reads a chunk
+    # stored uncompressed into a buffer of the size it expects before it
+    # checks the size the file claims (io::bloscFromStream), a heap overflow
+    # that ASan reports within a minute or two of fuzzing, and a file
+    # written without grid offsets is not walked by wisp's pre-flight
+    # (docs/reliability.md).  Run it with ctest -L longrun.
     set(fuzz_label fuzz)
     if(t STREQUAL vdb)
       set(fuzz_label longrun)

@@ -3,12 +3,13 @@ hostile .vdb files (through `wisp info` and `wisp import`): refused with
 exit 2 and one clear line, in bounded time and memory, before allocating
 what a header claims."""
 import struct
+from pathlib import Path
 import subprocess
 import zlib
 
 import pytest
 
-from conftest import (assert_bad_input, cloud_volume, run, write_json)
+from conftest import (SOURCE_DIR, assert_bad_input, cloud_volume, run, write_json)
 
 
 def chunk(kind, data):
@@ -117,6 +118,61 @@ def test_truncated_vdb(tmp, good_vdb, fraction):
                     % (max(8, int(len(data) * fraction)), len(data)))
     assert r.seconds < 5, r
     assert_bad_input(r, "t.vdb")
+
+
+def root_counts_offset(data):
+    """Byte offset of the first grid's root tile count in a .vdb that wisp
+    wrote (one float grid, an axis-aligned scale-translate map): the layout
+    of io::Archive's header, a grid descriptor, the grid's metadata and
+    transform, Tree::readTopology's buffer count and the root's background
+    value."""
+    def u32(o):
+        return struct.unpack_from("<I", data, o)[0]
+
+    def string(o):
+        return o + 4 + u32(o)
+
+    o = 8 + 4 + 4 + 4 + 1 + 36  # magic, file and library versions, offsets flag, UUID
+    count, o = u32(o), o + 4
+    for _ in range(count):      # file metadata: name, type, byte count + value
+        o = string(string(o))
+        o += 4 + u32(o)
+    assert u32(o) >= 1
+    o = string(string(string(o + 4)))  # grid count; name, type, instance parent
+    o = struct.unpack_from("<q", data, o)[0]  # the grid's position
+    o += 4                                    # compression flags
+    count, o = u32(o), o + 4
+    for _ in range(count):
+        o = string(string(o))
+        o += 4 + u32(o)
+    n = u32(o)
+    assert data[o + 4:o + 4 + n] in (b"UniformScaleTranslateMap", b"ScaleTranslateMap")
+    o += 4 + n + 6 * 24  # translation, scale, voxel size, inverse scale, its square, 1 / 2 scale
+    return o + 4 + 4     # buffer count, float background
+
+
+@pytest.mark.parametrize("tiles,children", [(0xFFFFFFF0, 1), (0, 0x7FFFFFFF)])
+def test_vdb_root_claiming_billions_of_nodes(tmp, good_vdb, tiles, children):
+    # OpenVDB's RootNode::readTopology loops over the tile and child counts
+    # the file gives, reading on past the end of the file: a 10 kB file
+    # claiming 1.8 billion tiles (found by fuzz_vdb, kept below) kept it busy
+    # for minutes.  wisp checks the counts against the grid's bytes first.
+    data = bytearray(good_vdb.read_bytes())
+    o = root_counts_offset(bytes(data))
+    struct.pack_into("<II", data, o, tiles, children)
+    (tmp / "t.vdb").write_bytes(bytes(data))
+    r = run(["info", tmp / "t.vdb"], timeout=8)
+    assert r.seconds < 5, r
+    assert_bad_input(r, "t.vdb", "corrupt tree", "in grid 0")
+
+
+def test_fuzzed_vdb_root_claims_are_refused_at_once(tmp):
+    bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_root_claims_1.8e9_tiles.vdb"
+    for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):
+        r = run(cmd, timeout=8)
+        assert r.seconds < 5, r
+        assert_bad_input(r, "vdb_root_claims_1.8e9_tiles.vdb", "corrupt tree")
+    assert not (tmp / "s.json").exists()
 
 
 def test_import_truncated_vdb_writes_nothing(tmp, good_vdb):

@@ -230,11 +230,94 @@ bool grid_meta_fits(Cursor &c, uint32_t version, uint64_t end)
     return ok;
 }
 
+/* Bytes of one value of a tree whose value type OpenVDB names t (what
+ * RootNode::writeTopology writes per tile and for the background, also
+ * for grids saved as half float); 0 for a type not listed here. */
+uint64_t tree_value_bytes(const std::string &t)
+{
+    static const struct {
+        const char *name;
+        uint64_t bytes;
+    } sizes[] = {{"bool", 1},  {"mask", 1},   {"float", 4},  {"double", 8},      {"int32", 4},
+                 {"int64", 8}, {"vec3s", 12}, {"vec3d", 24}, {"vec3i", 12},      {"uint32", 4},
+                 {"half", 2},  {"ptdataidx32", 4}, {"ptdataidx64", 8}};
+    for (const auto &e : sizes)
+        if (t == e.name)
+            return e.bytes;
+    return 0;
+}
+
+/* The tree's root, which follows the grid's metadata and transform (file
+ * version 216 on; Archive::readGrid): Tree::readTopology's uint32 buffer
+ * count, then RootNode::readTopology's background value, tile count and
+ * child count, then per tile 3 int32 + a value + a bool and per child 3
+ * int32 + its own topology.  OpenVDB loops over both counts as read, also
+ * past the end of the file: a 10 kB file claiming 4 x 10^9 tiles kept it
+ * busy for minutes (found by fuzzing).  Every count must fit in the bytes
+ * before the grid's buffers (block position bpos).  The transform is read
+ * by OpenVDB itself from a copy of its bytes, to learn its length; where
+ * anything here is not understood (an unregistered map, an unknown value
+ * type) the check passes and OpenVDB's reader decides, as before.  Returns
+ * false, with why, only for counts that cannot fit. */
+bool root_counts_fit(Cursor &c, uint32_t version, uint32_t major, uint32_t minor,
+                     const std::string &grid_type, uint64_t bpos, std::string &why)
+{
+    if (version < openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING || bpos <= c.pos)
+        return true;
+    std::string head((size_t)std::min<uint64_t>(bpos - c.pos, 4096), '\0');
+    const uint64_t start = c.pos;
+    if (!cur_read(c, &head[0], head.size(), "grid transform"))
+        return true;
+    uint32_t name_len;
+    memcpy(&name_len, head.data(), 4 <= head.size() ? 4 : 0);
+    if (head.size() < 4 || name_len > bpos - start - 4) {
+        why = "corrupt transform (its type name claims more bytes than the grid holds)";
+        return false;
+    }
+    std::istringstream ss(head);
+    ss.exceptions(std::ios::failbit | std::ios::badbit);
+    openvdb::io::setVersion(ss, openvdb::VersionId(major, minor), version);
+    uint64_t consumed;
+    try {
+        openvdb::math::Transform xf;
+        xf.read(ss);
+        consumed = (uint64_t)ss.tellg();
+    } catch (...) {
+        return true;
+    }
+    openvdb::GridBase::Ptr grid;
+    try {
+        grid = openvdb::GridBase::createGrid(openvdb::io::GridDescriptor::stripSuffix(grid_type));
+    } catch (...) {
+        return true;
+    }
+    const uint64_t vbytes = grid ? tree_value_bytes(grid->valueType()) : 0;
+    if (!vbytes)
+        return true;
+    const uint64_t root = start + consumed; /* buffer count, then the root */
+    if (root + 4 + vbytes + 8 > bpos)
+        return true;
+    uint32_t tiles, children;
+    if (!cur_seek(c, root + 4 + vbytes, "grid tree") || !cur_u32(c, tiles, "grid tree") ||
+        !cur_u32(c, children, "grid tree"))
+        return true;
+    const uint64_t need = (uint64_t)tiles * (12 + vbytes + 1) + (uint64_t)children * 12;
+    if (need > bpos - c.pos) {
+        why = "corrupt tree (its root claims " + std::to_string(tiles) + " tiles and " +
+              std::to_string(children) + " children, which need at least " +
+              std::to_string(need) + " bytes; the grid's topology has " +
+              std::to_string(bpos - c.pos) + ")";
+        return false;
+    }
+    return true;
+}
+
 /* Walks the .vdb layout that io::Archive::readHeader, MetaMap::readMeta and
  * io::File::readGridDescriptors read, without trusting a single length:
  * magic, versions, offsets flag, UUID, file metadata, grid count, then per
  * grid its descriptor (name, type, instance parent, grid/block/end byte
- * positions), its metadata (grid_meta_fits) and a jump to its end.  OpenVDB itself trusts these numbers:
+ * positions), its metadata (grid_meta_fits), its tree's root counts
+ * (root_counts_fit) and a jump to its end.  OpenVDB itself trusts these numbers:
  * on a truncated file it builds strings of garbage length (gigabytes of
  * memset, the "hang") or seeks into nowhere.  Returns an empty string when
  * the file is sound enough for OpenVDB, else what is wrong. */
@@ -297,10 +380,11 @@ std::string vdb_preflight(const char *path)
             }
             for (int32_t i = 0; i < grids && err.empty(); i++) {
                 int64_t gpos, bpos, epos;
+                std::string type, parent, why;
                 if (!cur_string(c, NULL, "truncated in a grid descriptor (name)") ||
-                    !cur_string(c, NULL, "truncated in a grid descriptor (type)") ||
+                    !cur_string(c, &type, "truncated in a grid descriptor (type)") ||
                     (version >= openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING &&
-                     !cur_string(c, NULL, "truncated in a grid descriptor (parent)")) ||
+                     !cur_string(c, &parent, "truncated in a grid descriptor (parent)")) ||
                     !cur_i64(c, gpos, "truncated in a grid descriptor (offsets)") ||
                     !cur_i64(c, bpos, "truncated in a grid descriptor (offsets)") ||
                     !cur_i64(c, epos, "truncated in a grid descriptor (offsets)")) {
@@ -314,6 +398,9 @@ std::string vdb_preflight(const char *path)
                 } else if (!grid_meta_fits(c, version, (uint64_t)epos)) {
                     snprintf(buf, sizeof buf, "corrupt metadata in grid %d", (int)i);
                     err = buf;
+                } else if (parent.empty() &&
+                           !root_counts_fit(c, version, major, minor, type, (uint64_t)bpos, why)) {
+                    err = why + " in grid " + std::to_string(i);
                 } else if (!cur_seek(c, (uint64_t)epos, "corrupt grid end offset")) {
                     err = c.what;
                 }
