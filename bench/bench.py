@@ -628,7 +628,9 @@ def light_cycles(args, out):
       time (the whole process: start, parse, majorants);
     - the approximation (exact + multiple_scattering, the tier's settings):
       its MAE and wall time, against Cycles' time for the converged
-      reference (the manifest's, per seed, when it was made) and against
+      reference's spp in this run (Cycles rendered again at 4 times the
+      spp, its time fitted as a + b spp), against the manifest's time for
+      the reference (when it was made, under another load) and against
       Cycles' time to the approximation's MAE (from the timed renders,
       MAE falling as 1/sqrt(spp))."""
     out.append("## Light: wisp against Cycles (the Cycles tier's scenes)\n")
@@ -661,6 +663,18 @@ def light_cycles(args, out):
                      for sd in seeds])
         c_t = med(secs)
         c_cpu = med(cpus) if len(cpus) == runs else None
+        # Cycles' time for the converged reference's spp, in this run: its
+        # render time is a + b spp, fitted through the timed spp and 4 times
+        # it (the same seeds), and read at the reference's spp
+        cmd4 = cmd[:cmd.index("--spp") + 1] + [str(4 * cspp)] + cmd[cmd.index("--spp") + 2:]
+        cmd4[cmd4.index(npy)] = npy.replace(".seed", ".x4.seed")
+        p4 = subprocess.run(cmd4, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=ct.blender_env())
+        secs4 = [float(x) for x in re.findall(r"render ([0-9.]+) s\)", p4.stdout)]
+        if p4.returncode != 0 or len(secs4) != runs:
+            raise Failed("blender on %s at %d spp: exit %d: %s" % (name, 4 * cspp, p4.returncode, p4.stdout[-300:]))
+        c_t4 = med(secs4)
+        c_slope = (c_t4 - c_t) / (3 * cspp)
+        c_fixed = c_t - c_slope * cspp
         # wisp path: the smallest ladder spp that reaches Cycles' error
         ps = json.loads(json.dumps(scene))
         ps["march"] = {"integrator": "path", "max_bounces": 65, "seed": 1}
@@ -691,27 +705,30 @@ def light_cycles(args, out):
         a_mae = {n: float(np.abs(read_pfm(af[n]) - ref).mean()) for n in APPROX_SPP}
         ref_t = sum(man[(name, 64)]["seconds"]) / 2 if (name, 64) in man else None
         ref_spp = man[(name, 64)]["spp"] if (name, 64) in man else None
+        ref_now = c_fixed + c_slope * ref_spp if ref_spp else None
         # Cycles' time to the approximation's error: MAE ~ 1/sqrt(spp)
         c_to_a = {n: c_t * (c_mae / a_mae[n]) ** 2 if a_mae[n] > 0 else None for n in APPROX_SPP}
         rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
-                     c_cpu, w_cpu))
+                     c_cpu, w_cpu, c_t4, ref_now))
     out.append("80x60 pixels, 2 threads each, 64 volume bounces (wisp `max_bounces` 65).  Errors are MAE "
                "against the tier's converged Cycles reference (mean of its two seeds; its own two-seed "
                "noise in the table).  Cycles' times are its render call (Blender's start, about 2 s, left "
                "out); wisp's are the whole `wisp render` process.  Medians of %d runs (Cycles: %d seeds "
                "in one session).\n" % (runs, runs))
     out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
-               "Cycles / path (target 5x) | the same, CPU time | approx. (exact spp): time, MAE | converged Cycles (manifest) / "
-               "approx. (target 50x) | Cycles to the approx.'s MAE / approx. |")
-    out.append("|---|---:|---|---|---:|---|---|---:|---:|")
+               "Cycles / path (target 5x) | the same, CPU time | approx. (exact spp): time, MAE | converged Cycles "
+               "(this run, fitted) / approx. (target 50x) | converged Cycles (manifest) / approx. | "
+               "Cycles to the approx.'s MAE / approx. |")
+    out.append("|---|---:|---|---|---:|---|---|---:|---:|---:|")
     summ = []
     for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
-         c_cpu, w_cpu) in rows:
+         c_cpu, w_cpu, c_t4, ref_now) in rows:
         sp_ratio = c_t / w_t if w_t else None
         cpu_ratio = c_cpu / w_cpu if c_cpu and w_cpu else None
-        conv = {n: ref_t / a_t[n] if ref_t else None for n in APPROX_SPP}
+        conv = {n: ref_now / a_t[n] if ref_now else None for n in APPROX_SPP}
+        conv_man = {n: ref_t / a_t[n] if ref_t else None for n in APPROX_SPP}
         to_a = {n: c_to_a[n] / a_t[n] if c_to_a[n] else None for n in APPROX_SPP}
-        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s | %s | %s |" % (
             name, ref_noise, cspp, c_t, c_mae,
             ("%d, %.2f s, %.4f" % (w_spp, w_t, w_mae)) if w_spp else "not reached by %d spp" % PATH_LADDER[-1],
             ("**%.1fx** (%s)" % (sp_ratio, "met" if sp_ratio >= 5 else "missed")) if sp_ratio else "-",
@@ -721,15 +738,21 @@ def light_cycles(args, out):
                       for n in APPROX_SPP),
             "; ".join(("%d spp: **%.0fx** (%s)" % (n, conv[n], "met" if conv[n] >= 50 and a_mae[n] <= 0.02
                                                     else "missed")) if conv[n] else "-" for n in APPROX_SPP)
+            + ("; Cycles %d spp: %.1f s (%d spp took %.2f s)" % (ref_spp, ref_now, 4 * cspp, c_t4)
+               if ref_now else ""),
+            "; ".join(("%d spp: %.0fx" % (n, conv_man[n])) if conv_man[n] else "-" for n in APPROX_SPP)
             + ("; Cycles %d spp, %.0f s" % (ref_spp, ref_t) if ref_t else ""),
             "; ".join(("%d spp: %.2fx" % (n, to_a[n])) if to_a[n] else "-" for n in APPROX_SPP)))
         summ.append({"scene": name, "path_speedup": sp_ratio, "path_speedup_cpu": cpu_ratio,
                      "approx_vs_converged": {str(n): conv[n] for n in APPROX_SPP},
+                     "approx_vs_converged_manifest": {str(n): conv_man[n] for n in APPROX_SPP},
                      "approx_vs_same_mae": {str(n): to_a[n] for n in APPROX_SPP},
                      "approx_mae": {str(n): a_mae[n] for n in APPROX_SPP}})
-    out.append("\nThe converged references were rendered once (tests/cycles/make_references.py) under "
-               "another load, so that column compares times from different runs; the others are "
-               "same-run ratios.\n")
+    out.append("\nThe converged Cycles time of the target's column is this run's: Cycles' render time "
+               "at the timed spp and at 4 times it, fitted as a + b spp and read at the reference's spp. "
+               "The manifest's column divides the time the references took when they were rendered "
+               "(tests/cycles/make_references.py, under another load) by this run's: it is not a "
+               "same-run ratio and moves with the two loads.\n")
     SUMMARY["light_cycles"] = summ
 
 

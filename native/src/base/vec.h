@@ -31,6 +31,11 @@ static inline vec3 v3_max(vec3 a, vec3 b) { return v3(fmaxf(a.x, b.x), fmaxf(a.y
  * compares because without -ffinite-math-only GCC calls libm for fminf and
  * fmaxf, a function call per coordinate in the marcher's hottest loops. */
 static inline float clampf(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
+/* The cell of grid coordinate f among n >= 1 cells: floor(f) clamped to
+ * [0, n - 1], clamped in float before the conversion, so that a point far
+ * outside the grid (or a NaN, which scenes of extreme values reach) cannot
+ * overflow int; NaN gives cell 0. */
+static inline int cell_index(float f, int n) { return !(f >= 1.0f) ? 0 : f >= (float)n ? n - 1 : (int)f; }
 static inline float v3_get(vec3 a, int axis) { return axis == 0 ? a.x : axis == 1 ? a.y : a.z; }
 static inline vec3 v3_from_d(const double d[3]) { return v3((float)d[0], (float)d[1], (float)d[2]); }
 

@@ -101,25 +101,15 @@ static inline int cloud_reaches_meet(const cloud_state *s, vec3 lo, vec3 hi)
 #endif
 enum { CLOUD_CELL_CLEAR, CLOUD_CELL_COVERED, CLOUD_CELL_MIXED };
 
-/* The cell of coordinate f (in cells from the origin) among n, clamped in
- * float before the conversion: a point at a huge distance, or a cell size
- * of 0 (an infinite inverse), gives an f no int holds, NaN included. */
-static inline int cloud_cell_index(float f, int n)
-{
-    if (!(f >= 0.0f))
-        return 0;
-    return f < (float)n ? (int)f : n - 1;
-}
-
 /* Whether the point p (inside the bounds) may have density: its cell's
  * class, the reaches for a mixed cell. */
 static inline int cloud_point_reached(const cloud_state *s, vec3 p)
 {
     if (!s->cells)
         return cloud_reaches_meet(s, p, p);
-    int i = cloud_cell_index((p.x - s->corigin.x) * s->cinv.x, s->cn[0]);
-    int j = cloud_cell_index((p.y - s->corigin.y) * s->cinv.y, s->cn[1]);
-    int k = cloud_cell_index((p.z - s->corigin.z) * s->cinv.z, s->cn[2]);
+    int i = cell_index((p.x - s->corigin.x) * s->cinv.x, s->cn[0]);
+    int j = cell_index((p.y - s->corigin.y) * s->cinv.y, s->cn[1]);
+    int k = cell_index((p.z - s->corigin.z) * s->cinv.z, s->cn[2]);
     unsigned char c = s->cells[((size_t)k * (size_t)s->cn[1] + (size_t)j) * (size_t)s->cn[0] + (size_t)i];
     if (c == CLOUD_CELL_MIXED)
         return cloud_reaches_meet(s, p, p);

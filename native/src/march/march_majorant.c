@@ -162,8 +162,7 @@ static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s
     float h[3] = {m->cell_size.x, m->cell_size.y, m->cell_size.z};
     for (int ax = 0; ax < 3; ax++) {
         float u = (pa[ax] - lo[ax]) * inv[ax];
-        int i = (int)u; /* u >= 0 but for rounding, which the clamp takes */
-        i = i < 0 ? 0 : i >= m->n[ax] ? m->n[ax] - 1 : i;
+        int i = cell_index(u, m->n[ax]); /* u >= 0 but for rounding, which the clamp takes */
         /* a ray entering on a face belongs to the cell it goes into */
         if (dd[ax] < 0.0f && u == (float)i && i > 0)
             i--;

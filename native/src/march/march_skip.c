@@ -92,9 +92,9 @@ int march_skip_build(march_skip *sk, const wisp_volume *v, aabb box, float t)
 static void node_range(float a, float b, float origin, float inv_h, int n, int *lo, int *hi)
 {
     float ua = (a - origin) * inv_h, ub = (b - origin) * inv_h;
-    int i0 = (int)floorf(ua), i1 = (int)floorf(ub) + 1;
-    *lo = i0 < 0 ? 0 : i0 > n - 1 ? n - 1 : i0;
-    *hi = i1 < 0 ? 0 : i1 > n - 1 ? n - 1 : i1;
+    *lo = cell_index(ua, n);
+    int i1 = cell_index(ub, n) + 1; /* floor(ub) + 1, ub < 0 (or NaN) giving 0 */
+    *hi = !(ub >= 0.0f) ? 0 : i1 > n - 1 ? n - 1 : i1;
 }
 
 int march_skip_from_cache(march_skip *sk, const march_cache *c, aabb box)
@@ -150,8 +150,7 @@ int march_skip_live_runs(const march_skip *sk, vec3 o, vec3 d, float a, float b,
             return -1; /* a flat box: no cells to walk */
         float c = 1.0f / I[ax];
         cmin = fminf(cmin, c);
-        int i = (int)floorf((P[ax] - O[ax]) * I[ax]);
-        i = i < 0 ? 0 : i >= sk->n[ax] ? sk->n[ax] - 1 : i;
+        int i = cell_index((P[ax] - O[ax]) * I[ax], sk->n[ax]);
         idx[ax] = i;
         if (D[ax] > 0.0f) {
             step[ax] = 1;

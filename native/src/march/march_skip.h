@@ -62,12 +62,9 @@ int march_skip_live_runs(const march_skip *sk, vec3 o, vec3 d, float a, float b,
  * in an empty cell. */
 static inline int march_skip_empty(const march_skip *sk, float x, float y, float z)
 {
-    int i = (int)((x - sk->origin.x) * sk->inv_cell.x);
-    int j = (int)((y - sk->origin.y) * sk->inv_cell.y);
-    int k = (int)((z - sk->origin.z) * sk->inv_cell.z);
-    i = i < 0 ? 0 : i >= sk->n[0] ? sk->n[0] - 1 : i;
-    j = j < 0 ? 0 : j >= sk->n[1] ? sk->n[1] - 1 : j;
-    k = k < 0 ? 0 : k >= sk->n[2] ? sk->n[2] - 1 : k;
+    int i = cell_index((x - sk->origin.x) * sk->inv_cell.x, sk->n[0]);
+    int j = cell_index((y - sk->origin.y) * sk->inv_cell.y, sk->n[1]);
+    int k = cell_index((z - sk->origin.z) * sk->inv_cell.z, sk->n[2]);
     return sk->empty[((size_t)k * (size_t)sk->n[1] + (size_t)j) * (size_t)sk->n[0] + (size_t)i];
 }
 
