@@ -37,6 +37,7 @@
 #ifndef WISP_MARCH_CACHE_H
 #define WISP_MARCH_CACHE_H
 
+#include <limits.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -80,6 +81,15 @@ wisp_status march_cache_build(march_cache *c, const wisp_volume *v, int res, flo
                               wisp_progress_fn progress, void *user);
 void march_cache_release(march_cache *c);
 
+/* (int)f where an int holds f, else INT_MIN, as the AVX2 form's
+ * _mm256_cvttps_epi32 gives: an inf or NaN coordinate (a cell size that
+ * underflowed, in a scene of extreme values) reads the first node instead
+ * of being undefined, with the same bits in both forms. */
+static inline int march_cache_trunc(float f)
+{
+    return f > -2147483648.0f && f < 2147483648.0f ? (int)f : INT_MIN;
+}
+
 /* Density at (x, y, z), a point inside the volume's bounds. */
 static inline float march_cache_sample(const march_cache *c, float x, float y, float z)
 {
@@ -91,7 +101,7 @@ static inline float march_cache_sample(const march_cache *c, float x, float y, f
                           v < (float)(ny - 1) && w < (float)(nz - 1)))
         return 0.0f;
     float fu = floorf(u), fv = floorf(v), fw = floorf(w);
-    int i = (int)fu, j = (int)fv, k = (int)fw;
+    int i = march_cache_trunc(fu), j = march_cache_trunc(fv), k = march_cache_trunc(fw);
     float a = u - fu, b = v - fv, g = w - fw;
     /* points are clamped into the bounds before they get here; the clamps
      * only absorb rounding at the faces */
