@@ -58,12 +58,24 @@ int cloud_type_find(const char *name)
     return -1;
 }
 
+/* Lattice sites a generator visits at most.  The layered types walk a
+ * lattice over the cloud's extent in float steps; a size far beyond a
+ * cloud's (1e30 m across, 0.5 m tall: about 10^60 sites, and steps that no
+ * longer move the float) would never finish.  A cloud of sensible size
+ * visits a few hundred sites (the primitives are capped at
+ * CLOUD_TYPE_PRIMS_MAX anyway), so this bound changes no real shape. */
+#define CLOUD_TYPE_SITES_MAX 65536
+
 typedef struct gen {
     rng_stream r;
     wisp_primitive *out;
     size_t cap, n;
+    size_t sites; /* lattice sites visited (CLOUD_TYPE_SITES_MAX) */
     double c[3];
 } gen;
+
+/* Whether a layered generator may visit one more lattice site. */
+static int gen_site(gen *g) { return g->sites++ < CLOUD_TYPE_SITES_MAX; }
 
 static double u01(gen *g) { return (double)rng_01(&g->r); }
 static double urange(gen *g, double lo, double hi) { return lo + (hi - lo) * u01(g); }
@@ -213,9 +225,9 @@ static void gen_stratocumulus(gen *g, double W, double D, double H)
     const double spacing = 2.6 * H, step = 0.8 * H;
     const double L = W > D ? W : D;
     const double phase = u01(g) * spacing;
-    for (double o = -L - phase; o <= L; o += spacing * urange(g, 0.9, 1.1)) {
+    for (double o = -L - phase; o <= L && gen_site(g); o += spacing * urange(g, 0.9, 1.1)) {
         double wobble = urange(g, -0.2, 0.2) * H;
-        for (double s = -L; s <= L; s += step) {
+        for (double s = -L; s <= L && gen_site(g); s += step) {
             double x = o * nx + s * ax, y = o * ny + s * ay;
             x += wobble * nx;
             y += wobble * ny;
@@ -237,8 +249,8 @@ static void gen_altocumulus(gen *g, double W, double D, double H)
 {
     const double s = 2.5 * H;
     const double ox = u01(g) * s, oy = u01(g) * s;
-    for (double y = -D - oy; y <= D; y += s)
-        for (double x = -W - ox; x <= W; x += s) {
+    for (double y = -D - oy; y <= D && gen_site(g); y += s)
+        for (double x = -W - ox; x <= W && gen_site(g); x += s) {
             double cx = x + urange(g, -0.3, 0.3) * s, cy = y + urange(g, -0.3, 0.3) * s;
             double ex = cx / W, ey = cy / D;
             double keep = u01(g);
@@ -264,6 +276,7 @@ void cloud_type_generate(size_t type, uint32_t seed, const double size[3], const
     g.out = out;
     g.cap = out ? cap : 0;
     g.n = 0;
+    g.sites = 0;
     for (int a = 0; a < 3; a++)
         g.c[a] = center ? center[a] : 0.0;
     const double W = 0.5 * size[0], D = 0.5 * size[1], H = size[2];
