@@ -268,8 +268,9 @@ bool root_counts_fit(Cursor &c, uint32_t version, uint32_t major, uint32_t minor
     const uint64_t start = c.pos;
     if (!cur_read(c, &head[0], head.size(), "grid transform"))
         return true;
-    uint32_t name_len;
-    memcpy(&name_len, head.data(), 4 <= head.size() ? 4 : 0);
+    uint32_t name_len = 0;
+    if (head.size() >= 4)
+        memcpy(&name_len, head.data(), 4);
     if (head.size() < 4 || name_len > bpos - start - 4) {
         why = "corrupt transform (its type name claims more bytes than the grid holds)";
         return false;
