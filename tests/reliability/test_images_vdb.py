@@ -175,6 +175,19 @@ def test_fuzzed_vdb_root_claims_are_refused_at_once(tmp):
     assert not (tmp / "s.json").exists()
 
 
+def test_fuzzed_vdb_root_key_off_its_node_grid(tmp):
+    # A root child whose key in the file is not a multiple of its node's
+    # 4096 voxels: OpenVDB reads it, then its own walks (the active box,
+    # copyToDense) read outside the tree's nodes and crash (found by
+    # fuzz_vdb). wisp checks the root's keys after the read.
+    bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_root_key_off_node_grid.vdb"
+    for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):
+        r = run(cmd, timeout=20)
+        assert_bad_input(r, "vdb_root_key_off_node_grid.vdb", "corrupt tree", "4096-voxel grid",
+                         "grid 'density'")
+    assert not (tmp / "s.json").exists()
+
+
 def test_import_truncated_vdb_writes_nothing(tmp, good_vdb):
     data = good_vdb.read_bytes()
     (tmp / "t.vdb").write_bytes(data[:len(data) // 2])

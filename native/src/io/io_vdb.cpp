@@ -313,6 +313,45 @@ bool root_counts_fit(Cursor &c, uint32_t version, uint32_t major, uint32_t minor
     return true;
 }
 
+/* Where the root of a tree that OpenVDB has read is inconsistent, or "".
+ * The root keeps its tiles and children in a map keyed by coordinates read
+ * from the file; a key that is not a multiple of the child node's size (a
+ * child's key differing from the origin the child took) breaks the tree's
+ * lookups, and OpenVDB's own walks (the active box, copyToDense) then read
+ * outside its nodes: a 10 kB file from fuzz_vdb crashed both. */
+std::string coord_text(const openvdb::Coord &c)
+{
+    return "[" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) + "]";
+}
+
+template <typename GridT>
+std::string root_problem(const GridT &g)
+{
+    using RootT = typename GridT::TreeType::RootNodeType;
+    const openvdb::Int32 dim = (openvdb::Int32)RootT::ChildNodeType::DIM;
+    const RootT &root = g.tree().root();
+    for (auto c = root.cbeginChildOn(); c; ++c)
+        if (c.getCoord() != c->origin())
+            return "corrupt tree (a root entry at " + coord_text(c.getCoord()) +
+                   " is not on its node's " + std::to_string(dim) + "-voxel grid)";
+    for (auto v = root.cbeginValueAll(); v; ++v) {
+        const openvdb::Coord k = v.getCoord();
+        if ((k & ~(dim - 1)) != k)
+            return "corrupt tree (a root entry at " + coord_text(k) + " is not on its node's " +
+                   std::to_string(dim) + "-voxel grid)";
+    }
+    return "";
+}
+
+/* root_problem of a grid of any of OpenVDB's standard types ("" for
+ * another type). */
+std::string root_problem_any(const openvdb::GridBase &g)
+{
+    std::string bad;
+    g.apply<openvdb::GridTypes>([&](const auto &typed) { bad = root_problem(typed); });
+    return bad;
+}
+
 /* Walks the .vdb layout that io::Archive::readHeader, MetaMap::readMeta and
  * io::File::readGridDescriptors read, without trusting a single length:
  * magic, versions, offsets flag, UUID, file metadata, grid count, then per
@@ -686,6 +725,10 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                                   path, gn);
             openvdb::tools::sdfToFogVolume(*fg);
         }
+        std::string tree_bad = root_problem(*fg);
+        if (!tree_bad.empty())
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'", path,
+                              tree_bad.c_str(), gn);
         const float bg = fg->background();
         if (!(bg >= 0.0f) || !std::isfinite(bg))
             return host->fail(ctx, WISP_STATUS_PARSE,
@@ -770,6 +813,10 @@ wisp_status vdb_list(const vdb_host *host, wisp_context *ctx, const char *path,
         file.close();
         for (size_t gi = 0; gi < grids->size() && gi < cap; gi++) {
             const openvdb::GridBase &g = *(*grids)[gi];
+            std::string tree_bad = root_problem_any(g);
+            if (!tree_bad.empty())
+                return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'",
+                                  path, tree_bad.c_str(), g.getName().c_str());
             wisp_vdb_grid_info *r = &out[gi];
             memset(r, 0, sizeof *r);
             r->size = sizeof *r;
