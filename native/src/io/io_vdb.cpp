@@ -713,6 +713,11 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
         file.close();
         if (!fg)
             return host->fail(ctx, WISP_STATUS_PARSE, "%s: grid '%s' is not a float grid", path, gn);
+        /* before anything walks the tree (sdfToFogVolume, the active box) */
+        std::string tree_bad = root_problem(*fg);
+        if (!tree_bad.empty())
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'", path,
+                              tree_bad.c_str(), gn);
         if (!fg->transform().baseMap()->isLinear())
             return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: grid '%s' has %s", path, gn,
                               transform_problem(fg->transform()).c_str());
@@ -725,10 +730,6 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                                   path, gn);
             openvdb::tools::sdfToFogVolume(*fg);
         }
-        std::string tree_bad = root_problem(*fg);
-        if (!tree_bad.empty())
-            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'", path,
-                              tree_bad.c_str(), gn);
         const float bg = fg->background();
         if (!(bg >= 0.0f) || !std::isfinite(bg))
             return host->fail(ctx, WISP_STATUS_PARSE,

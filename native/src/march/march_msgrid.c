@@ -13,16 +13,18 @@
 /* How often thread 0 polls progress for a cancel while nodes are traced. */
 #define MSGRID_POLL_NODES 64
 
-/* Whether any majorant cell within one cell of p is live: a node there
- * can be read by a trilinear lookup from a point with density. */
+/* The majorant cell of coordinate f on an axis of n cells, clamped in
+ * float before the cast: past -2 or n + 1 every neighbour is outside the
+ * grid anyway, and a node of bounds far larger than their cells (or a NaN)
+ * would overflow int.  Unlike cell_index it keeps points outside the grid
+ * outside, so that they see no live neighbour. */
 static int node_cell(float f, int n)
 {
-    /* clamped in float before the cast: past -2 or n + 1 every neighbour is
-     * outside the grid anyway, and a node of bounds far larger than their
-     * cells (or a NaN) would overflow int */
     return !(f >= -2.0f) ? -2 : f > (float)n + 1.0f ? n + 1 : (int)f;
 }
 
+/* Whether any majorant cell within one cell of p is live: a node there
+ * can be read by a trilinear lookup from a point with density. */
 static int node_live(const march_majorant *m, vec3 p)
 {
     int c[3] = {node_cell((p.x - m->box.min.x) * m->inv_cell.x, m->n[0]),
