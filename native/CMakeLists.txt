@@ -108,7 +108,8 @@ endforeach()
 # The OpenVDB module (vdb_module.h), beside libwisp.so in the build tree and
 # when installed, where vdb_loader.c looks for it first.
 if(WISP_HAVE_OPENVDB)
-  add_library(wisp_vdb MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_vdb.cpp)
+  add_library(wisp_vdb MODULE ${CMAKE_CURRENT_SOURCE_DIR}/src/io/io_vdb.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/io/vdb_preflight.cpp)
   set_target_properties(wisp_vdb PROPERTIES PREFIX "lib" OUTPUT_NAME wisp_vdb
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

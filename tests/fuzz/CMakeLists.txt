@@ -149,7 +149,8 @@ if(WISP_FUZZ)
     if(NOT FUZZ_IMATH_LIBRARY)
       set(FUZZ_IMATH_LIBRARY "")
     endif()
-    add_library(wisp_fuzz_vdb MODULE ${PROJECT_SOURCE_DIR}/native/src/io/io_vdb.cpp)
+    add_library(wisp_fuzz_vdb MODULE ${PROJECT_SOURCE_DIR}/native/src/io/io_vdb.cpp
+      ${PROJECT_SOURCE_DIR}/native/src/io/vdb_preflight.cpp)
     set_target_properties(wisp_fuzz_vdb PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     target_compile_options(wisp_fuzz_vdb PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags}
       -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/sanitize_ignore.txt)

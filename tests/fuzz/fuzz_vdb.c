@@ -13,8 +13,15 @@
  *   - a grid with finite values and bounds is given to the "grid" model,
  *     committed and probed (density >= 0 and finite), then written as .vdb
  *     and re-read: that succeeds unless every voxel is 0 (zeros are
- *     OpenVDB's background, so the re-read's active box can only shrink). */
+ *     OpenVDB's background, so the re-read's active box can only shrink).
+ * The last two only for grids of at most FUZZ_VDB_DENSE_MAX voxels: a file
+ * of two leaves far apart is a dense box of 10^7 voxels or more, which the
+ * model and the writer take tens of seconds over under ASan, and their
+ * handling of big grids is the unit tests' and the CLI tests' job; here it
+ * is the reader's. */
 #include "fuzz_common.h"
+
+#define FUZZ_VDB_DENSE_MAX ((size_t)1 << 21) /* 8 MB of floats */
 
 static char in_path[600], out_path[600];
 
@@ -80,7 +87,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         int nonzero = 0;
         size_t n = d[0] * d[1] * d[2];
-        if (bounded && all_finite(wisp_grid_data_const(g), n, &nonzero)) {
+        if (bounded && n <= FUZZ_VDB_DENSE_MAX && all_finite(wisp_grid_data_const(g), n, &nonzero)) {
             wisp_volume *vol = NULL;
             if (wisp_volume_create(ctx, "grid", &vol) == WISP_STATUS_OK) {
                 wisp_status gs = wisp_volume_set_grid(vol, d[0], d[1], d[2], wisp_grid_data_const(g));

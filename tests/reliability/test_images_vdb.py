@@ -163,28 +163,157 @@ def test_vdb_root_claiming_billions_of_nodes(tmp, good_vdb, tiles, children):
     (tmp / "t.vdb").write_bytes(bytes(data))
     r = run(["info", tmp / "t.vdb"], timeout=8)
     assert r.seconds < 5, r
-    assert_bad_input(r, "t.vdb", "corrupt tree", "in grid 0")
+    assert_bad_input(r, "t.vdb", "corrupt tree", "in grid 'density'")
 
 
-def test_fuzzed_vdb_root_claims_are_refused_at_once(tmp):
-    bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_root_claims_1.8e9_tiles.vdb"
+@pytest.mark.parametrize("name", ["vdb_root_claims_1.8e9_tiles.vdb",
+                                  # written to a stream (no grid offsets): 43 s before
+                                  # the pre-flight walked such files too
+                                  "vdb_stream_root_claims_2e9_tiles.vdb"])
+def test_fuzzed_vdb_root_claims_are_refused_at_once(tmp, name):
+    bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / name
     for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):
         r = run(cmd, timeout=8)
         assert r.seconds < 5, r
-        assert_bad_input(r, "vdb_root_claims_1.8e9_tiles.vdb", "corrupt tree")
+        assert_bad_input(r, name, "corrupt tree")
     assert not (tmp / "s.json").exists()
+
+
+def test_stream_written_vdb_reads_as_the_same_grid(tmp, good_vdb):
+    # io::Archive writes a grid's bytes right after its descriptor whether
+    # the stream is seekable or not; only the header's offsets flag (byte
+    # 20) tells OpenVDB to read the grids in sequence.  The pre-flight walks
+    # such a file grid by grid, and it reads as the same grid.
+    data = bytearray(good_vdb.read_bytes())
+    assert data[20] == 1
+    data[20] = 0
+    (tmp / "s.vdb").write_bytes(bytes(data))
+    a, b = run(["info", good_vdb]), run(["info", tmp / "s.vdb"])
+    assert a.rc == 0 and b.rc == 0, (a, b)
+    tail = a.out[a.out.index("dimensions"):]
+    assert tail == b.out[b.out.index("dimensions"):] and "mean" in tail, (a.out, b.out)
 
 
 def test_fuzzed_vdb_root_key_off_its_node_grid(tmp):
     # A root child whose key in the file is not a multiple of its node's
     # 4096 voxels: OpenVDB reads it, then its own walks (the active box,
     # copyToDense) read outside the tree's nodes and crash (found by
-    # fuzz_vdb). wisp checks the root's keys after the read.
+    # fuzz_vdb). wisp's pre-flight checks the root's keys before the read.
     bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_root_key_off_node_grid.vdb"
     for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):
         r = run(cmd, timeout=20)
         assert_bad_input(r, "vdb_root_key_off_node_grid.vdb", "corrupt tree", "4096-voxel grid",
                          "grid 'density'")
+    assert not (tmp / "s.json").exists()
+
+
+def last_chunk(data):
+    """Offset and value of the size field of a one-grid .vdb's last chunk
+    (its last leaf's values): the int64, negative when the chunk is stored
+    uncompressed, that counts the bytes from it to the file's end."""
+    for o in range(len(data) - 8, 0, -1):
+        n = struct.unpack_from("<q", data, o)[0]
+        if n and abs(n) == len(data) - o - 8:
+            return o, n
+    raise AssertionError("no chunk runs to the end of the file")
+
+
+def refused_by_info_and_import(tmp, data, *needles):
+    (tmp / "t.vdb").write_bytes(data)
+    for cmd in (["info", tmp / "t.vdb"], ["import", tmp / "t.vdb", "-o", tmp / "s.json"]):
+        r = run(cmd, timeout=8)
+        assert r.seconds < 5, r
+        assert_bad_input(r, "t.vdb", "corrupt tree", "in grid 'density'", *needles)
+    assert not (tmp / "s.json").exists()
+
+
+def test_vdb_chunk_stored_uncompressed_claims_more_than_its_leaf(tmp, good_vdb):
+    # OpenVDB 10's io::bloscFromStream reads a chunk stored uncompressed
+    # (a negative size) into the leaf's buffer before it compares the two
+    # sizes: 4 kB more than the leaf holds is a heap overflow (found by
+    # fuzz_vdb, kept in tests/data/bad/).  The pre-flight walks every
+    # node's and leaf's chunk first.
+    data = good_vdb.read_bytes() + bytes(4096)
+    o, n = last_chunk(good_vdb.read_bytes())
+    data = data[:o] + struct.pack("<q", -(len(data) - o - 8)) + data[o + 8:]
+    refused_by_info_and_import(tmp, data, "uncompressed", "where the node holds")
+
+
+@pytest.mark.parametrize("field,delta,needle", [(12, 64, "blosc chunk claiming"),
+                                                (4, 4096, "blosc chunk claiming"),
+                                                (None, 1 << 40, "compressed bytes")])
+def test_vdb_blosc_chunk_claims_more_than_it_has(tmp, good_vdb, field, delta, needle):
+    # Blosc 1 trusts its header's compressed size (field 12) as the size of
+    # the buffer OpenVDB reads the chunk into, and OpenVDB allocates the
+    # chunk's own size (field None) as claimed; the header's uncompressed
+    # size (field 4) must be the leaf's.
+    data = bytearray(good_vdb.read_bytes())
+    o, n = last_chunk(bytes(data))
+    assert n > 0 and data[o + 8] == 2, "wisp writes blosc chunks (version 2 headers)"
+    if field is None:
+        struct.pack_into("<q", data, o, n + delta)
+    else:
+        at = o + 8 + field
+        struct.pack_into("<I", data, at, struct.unpack_from("<I", data, at)[0] + delta)
+    refused_by_info_and_import(tmp, bytes(data), needle)
+
+
+def test_fuzzed_vdb_with_an_oversized_uncompressed_chunk(tmp):
+    bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_uncompressed_chunk_overflows_node.vdb"
+    for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):
+        r = run(cmd, timeout=8)
+        assert_bad_input(r, "vdb_uncompressed_chunk_overflows_node.vdb", "corrupt tree",
+                         "uncompressed")
+    assert not (tmp / "s.json").exists()
+
+
+def test_half_float_vdb_reads_its_values(tmp):
+    # A grid saved as half floats has chunks of 2-byte values and tiles of
+    # 4-byte ones: the walk must follow both, and the values read are the
+    # halves OpenVDB stored.
+    vdb = pytest.importorskip("pyopenvdb")
+    np = pytest.importorskip("numpy")
+    values = (0.1 + 0.37 * np.arange(10 * 9 * 8).reshape(10, 9, 8) % 1.0).astype(np.float32)
+    grid = vdb.FloatGrid()
+    grid.copyFromArray(values)
+    grid.name = "density"
+    grid.saveFloatAsHalf = True
+    vdb.write(str(tmp / "h.vdb"), grids=[grid])
+    r = run(["info", tmp / "h.vdb"])
+    assert r.rc == 0, r
+    mean = float(r.out.split("mean")[1].split()[0])
+    expect = float(values.astype(np.float16).astype(np.float64).mean())
+    assert abs(mean - expect) < 1e-6 * expect, (mean, expect)  # printed to 9 digits
+
+
+def with_grid_type(data, old, new):
+    """The one-grid .vdb `data` with its descriptor's grid type `old`
+    renamed `new`, and the grid's three byte positions moved to match."""
+    key = struct.pack("<I", len(old)) + old
+    i = data.index(key)
+    j = i + len(key) + 4 + struct.unpack_from("<I", data, i + len(key))[0]  # after the parent
+    delta = len(new) - len(old)
+    offsets = [v + delta for v in struct.unpack_from("<3q", data, j)]
+    return (data[:i] + struct.pack("<I", len(new)) + new + data[i + len(key):j] +
+            struct.pack("<3q", *offsets) + data[j + 24:])
+
+
+def test_vdb_grid_of_a_tree_the_walk_does_not_know(tmp, good_vdb):
+    # A points tree (here a float grid's bytes under a point-index type) has
+    # leaves the walk does not check, so its tree is never read: info lists
+    # it from its metadata's statistics, and says, as import does, that
+    # this 'density' holds no densities.
+    data = with_grid_type(good_vdb.read_bytes(), b"Tree_float_5_4_3", b"Tree_ptidx32_5_4_3")
+    (tmp / "p.vdb").write_bytes(data)
+    good = run(["info", good_vdb])
+    r = run(["info", tmp / "p.vdb"])
+    assert_bad_input(r, "p.vdb", "holds ptidx32 values")
+    assert "grid 'density': ptidx32" in r.out, r
+    count = good.out.split("active voxels")[0].split()[-1]
+    assert "%s active voxels" % count in r.out, (good.out, r.out)
+    assert good.out.split("index bbox")[1].split("\n")[0] in r.out, r
+    r = run(["import", tmp / "p.vdb", "-o", tmp / "s.json"])
+    assert_bad_input(r, "p.vdb", "ptidx32")
     assert not (tmp / "s.json").exists()
 
 

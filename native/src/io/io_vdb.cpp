@@ -1,6 +1,6 @@
-/* io_vdb.cpp: .vdb read/write over OpenVDB, the only C++ in wisp: the
- * module libwisp_vdb.so that vdb_loader.c opens on first use (vdb_module.h
- * says why it is a module).  It calls nothing of libwisp directly: errors,
+/* io_vdb.cpp: .vdb read/write over OpenVDB, the module libwisp_vdb.so
+ * that vdb_loader.c opens on first use (vdb_module.h says why it is a
+ * module); with vdb_preflight.cpp, the only C++ in wisp.  It calls nothing of libwisp directly: errors,
  * grids and files go through the host table it is handed.
  *
  * Built only when CMake finds OpenVDB; otherwise the loader reports that
@@ -41,6 +41,7 @@
 #pragma GCC visibility pop
 
 #include "vdb_module.h"
+#include "vdb_preflight.h"
 
 namespace {
 
@@ -131,327 +132,6 @@ public:
         openvdb::io::Archive::write(os, grids, /*seekable=*/true);
     }
 };
-
-/* A bounds-checked cursor over the file, for the pre-flight check below.
- * Every length read from the file is compared with the bytes left before
- * anything is skipped, so garbage cannot make us allocate or seek far. */
-struct Cursor {
-    FILE *fp;
-    uint64_t size;
-    uint64_t pos;
-    const char *what; /* first failure, for the message */
-};
-
-bool cur_fail(Cursor &c, const char *what)
-{
-    if (!c.what)
-        c.what = what;
-    return false;
-}
-
-bool cur_read(Cursor &c, void *dst, uint64_t n, const char *what)
-{
-    if (n > c.size - c.pos)
-        return cur_fail(c, what);
-    if (n && fread(dst, 1, (size_t)n, c.fp) != (size_t)n)
-        return cur_fail(c, what);
-    c.pos += n;
-    return true;
-}
-
-bool cur_skip(Cursor &c, uint64_t n, const char *what)
-{
-    if (n > c.size - c.pos)
-        return cur_fail(c, what);
-    c.pos += n;
-    if (fseeko(c.fp, (off_t)c.pos, SEEK_SET) != 0)
-        return cur_fail(c, what);
-    return true;
-}
-
-bool cur_seek(Cursor &c, uint64_t to, const char *what)
-{
-    if (to > c.size)
-        return cur_fail(c, what);
-    c.pos = to;
-    if (fseeko(c.fp, (off_t)c.pos, SEEK_SET) != 0)
-        return cur_fail(c, what);
-    return true;
-}
-
-/* OpenVDB writes host-order (little-endian on every platform it supports)
- * fixed-size integers; a string is a uint32 length then its bytes
- * (openvdb/util/Name.h). */
-bool cur_u32(Cursor &c, uint32_t &v, const char *what) { return cur_read(c, &v, 4, what); }
-bool cur_i64(Cursor &c, int64_t &v, const char *what) { return cur_read(c, &v, 8, what); }
-
-bool cur_string(Cursor &c, std::string *out, const char *what)
-{
-    uint32_t n;
-    if (!cur_u32(c, n, what))
-        return false;
-    if (n > c.size - c.pos)
-        return cur_fail(c, what);
-    if (!out)
-        return cur_skip(c, n, what);
-    out->assign((size_t)n, '\0');
-    return cur_read(c, n ? &(*out)[0] : NULL, n, what);
-}
-
-/* A grid's own metadata, which io::Archive::readGrid reads first at the
- * grid's position: compression flags (file version 222 on), then
- * MetaMap::readMeta's uint32 count and per entry a name, a type name, a
- * uint32 byte count and the value.  OpenVDB allocates a string's or an
- * unregistered type's byte count as claimed (a 2.7 GB claim in a 10 kB file
- * was found by fuzzing), so every length must fit before the grid's end.
- * A registered fixed-size type (a new one has a size) is read as that size
- * whatever the count says, so a count that differs is refused, or OpenVDB
- * would read the following entries from elsewhere than this walk. */
-bool grid_meta_fits(Cursor &c, uint32_t version, uint64_t end)
-{
-    const uint64_t file_size = c.size;
-    c.size = end; /* nothing of this grid lies beyond its end */
-    uint32_t count = 0, flags = 0;
-    bool ok = (version < openvdb::OPENVDB_FILE_VERSION_NODE_MASK_COMPRESSION ||
-               cur_u32(c, flags, "grid compression")) &&
-              cur_u32(c, count, "grid metadata count");
-    for (uint32_t k = 0; ok && k < count; k++) {
-        std::string type;
-        uint32_t nbytes = 0;
-        ok = cur_string(c, NULL, "grid metadata name") && cur_string(c, &type, "grid metadata type") &&
-             cur_u32(c, nbytes, "grid metadata size");
-        if (ok && type != "string" && openvdb::Metadata::isRegisteredType(type)) {
-            const openvdb::Index32 fixed = openvdb::Metadata::createMetadata(type)->size();
-            ok = fixed == 0 || fixed == nbytes;
-        }
-        ok = ok && cur_skip(c, nbytes, "grid metadata value");
-    }
-    c.size = file_size;
-    return ok;
-}
-
-/* Bytes of one value of a tree whose value type OpenVDB names t (what
- * RootNode::writeTopology writes per tile and for the background, also
- * for grids saved as half float); 0 for a type not listed here. */
-uint64_t tree_value_bytes(const std::string &t)
-{
-    static const struct {
-        const char *name;
-        uint64_t bytes;
-    } sizes[] = {{"bool", 1},  {"mask", 1},   {"float", 4},  {"double", 8},      {"int32", 4},
-                 {"int64", 8}, {"vec3s", 12}, {"vec3d", 24}, {"vec3i", 12},      {"uint32", 4},
-                 {"half", 2},  {"ptdataidx32", 4}, {"ptdataidx64", 8}};
-    for (const auto &e : sizes)
-        if (t == e.name)
-            return e.bytes;
-    return 0;
-}
-
-/* The tree's root, which follows the grid's metadata and transform (file
- * version 216 on; Archive::readGrid): Tree::readTopology's uint32 buffer
- * count, then RootNode::readTopology's background value, tile count and
- * child count, then per tile 3 int32 + a value + a bool and per child 3
- * int32 + its own topology.  OpenVDB loops over both counts as read, also
- * past the end of the file: a 10 kB file claiming 4 x 10^9 tiles kept it
- * busy for minutes (found by fuzzing).  Every count must fit in the bytes
- * before the grid's buffers (block position bpos).  The transform is read
- * by OpenVDB itself from a copy of its bytes, to learn its length; where
- * anything here is not understood (an unregistered map, an unknown value
- * type) the check passes and OpenVDB's reader decides, as before.  Returns
- * false, with why, only for counts that cannot fit. */
-bool root_counts_fit(Cursor &c, uint32_t version, uint32_t major, uint32_t minor,
-                     const std::string &grid_type, uint64_t bpos, std::string &why)
-{
-    if (version < openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING || bpos <= c.pos)
-        return true;
-    std::string head((size_t)std::min<uint64_t>(bpos - c.pos, 4096), '\0');
-    const uint64_t start = c.pos;
-    if (!cur_read(c, &head[0], head.size(), "grid transform"))
-        return true;
-    uint32_t name_len = 0;
-    if (head.size() >= 4)
-        memcpy(&name_len, head.data(), 4);
-    if (head.size() < 4 || name_len > bpos - start - 4) {
-        why = "corrupt transform (its type name claims more bytes than the grid holds)";
-        return false;
-    }
-    std::istringstream ss(head);
-    ss.exceptions(std::ios::failbit | std::ios::badbit);
-    openvdb::io::setVersion(ss, openvdb::VersionId(major, minor), version);
-    uint64_t consumed;
-    try {
-        openvdb::math::Transform xf;
-        xf.read(ss);
-        consumed = (uint64_t)ss.tellg();
-    } catch (...) {
-        return true;
-    }
-    openvdb::GridBase::Ptr grid;
-    try {
-        grid = openvdb::GridBase::createGrid(openvdb::io::GridDescriptor::stripSuffix(grid_type));
-    } catch (...) {
-        return true;
-    }
-    const uint64_t vbytes = grid ? tree_value_bytes(grid->valueType()) : 0;
-    if (!vbytes)
-        return true;
-    const uint64_t root = start + consumed; /* buffer count, then the root */
-    if (root + 4 + vbytes + 8 > bpos)
-        return true;
-    uint32_t tiles, children;
-    if (!cur_seek(c, root + 4 + vbytes, "grid tree") || !cur_u32(c, tiles, "grid tree") ||
-        !cur_u32(c, children, "grid tree"))
-        return true;
-    const uint64_t need = (uint64_t)tiles * (12 + vbytes + 1) + (uint64_t)children * 12;
-    if (need > bpos - c.pos) {
-        why = "corrupt tree (its root claims " + std::to_string(tiles) + " tiles and " +
-              std::to_string(children) + " children, which need at least " +
-              std::to_string(need) + " bytes; the grid's topology has " +
-              std::to_string(bpos - c.pos) + ")";
-        return false;
-    }
-    return true;
-}
-
-/* Where the root of a tree that OpenVDB has read is inconsistent, or "".
- * The root keeps its tiles and children in a map keyed by coordinates read
- * from the file; a key that is not a multiple of the child node's size (a
- * child's key differing from the origin the child took) breaks the tree's
- * lookups, and OpenVDB's own walks (the active box, copyToDense) then read
- * outside its nodes: a 10 kB file from fuzz_vdb crashed both. */
-std::string coord_text(const openvdb::Coord &c)
-{
-    return "[" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) + "]";
-}
-
-template <typename GridT>
-std::string root_problem(const GridT &g)
-{
-    using RootT = typename GridT::TreeType::RootNodeType;
-    const openvdb::Int32 dim = (openvdb::Int32)RootT::ChildNodeType::DIM;
-    const RootT &root = g.tree().root();
-    for (auto c = root.cbeginChildOn(); c; ++c)
-        if (c.getCoord() != c->origin())
-            return "corrupt tree (a root entry at " + coord_text(c.getCoord()) +
-                   " is not on its node's " + std::to_string(dim) + "-voxel grid)";
-    for (auto v = root.cbeginValueAll(); v; ++v) {
-        const openvdb::Coord k = v.getCoord();
-        if ((k & ~(dim - 1)) != k)
-            return "corrupt tree (a root entry at " + coord_text(k) + " is not on its node's " +
-                   std::to_string(dim) + "-voxel grid)";
-    }
-    return "";
-}
-
-/* root_problem of a grid of any of OpenVDB's standard types ("" for
- * another type). */
-std::string root_problem_any(const openvdb::GridBase &g)
-{
-    std::string bad;
-    g.apply<openvdb::GridTypes>([&](const auto &typed) { bad = root_problem(typed); });
-    return bad;
-}
-
-/* Walks the .vdb layout that io::Archive::readHeader, MetaMap::readMeta and
- * io::File::readGridDescriptors read, without trusting a single length:
- * magic, versions, offsets flag, UUID, file metadata, grid count, then per
- * grid its descriptor (name, type, instance parent, grid/block/end byte
- * positions), its metadata (grid_meta_fits), its tree's root counts
- * (root_counts_fit) and a jump to its end.  OpenVDB itself trusts these numbers:
- * on a truncated file it builds strings of garbage length (gigabytes of
- * memset, the "hang") or seeks into nowhere.  Returns an empty string when
- * the file is sound enough for OpenVDB, else what is wrong. */
-std::string vdb_preflight(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return std::string("cannot open: ") + strerror(errno);
-    struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(fp);
-        return "not a regular file";
-    }
-    Cursor c = {fp, (uint64_t)st.st_size, 0, NULL};
-    std::string err;
-    char buf[64];
-    int64_t magic = 0;
-    uint32_t version = 0, major = 0, minor = 0;
-    int32_t count = 0;
-    char offsets = 1;
-    if (!cur_i64(c, magic, "file too short for the .vdb magic number")) {
-        err = c.what;
-    } else if (magic != (int64_t)openvdb::OPENVDB_MAGIC) {
-        err = "not a .vdb file (wrong magic number)";
-    } else if (!cur_u32(c, version, "truncated in the header (file version)")) {
-        err = c.what;
-    } else if (version < openvdb::OPENVDB_FILE_VERSION_ROOTNODE_MAP ||
-               version > openvdb::OPENVDB_FILE_VERSION + 16) {
-        snprintf(buf, sizeof buf, "unsupported .vdb file version %u", (unsigned)version);
-        err = buf;
-    } else if (!cur_u32(c, major, "truncated in the header (library version)") ||
-               !cur_u32(c, minor, "truncated in the header (library version)") ||
-               !cur_read(c, &offsets, 1, "truncated in the header") ||
-               !cur_skip(c, version >= openvdb::OPENVDB_FILE_VERSION_SELECTIVE_COMPRESSION ? 36
-                            : version >= openvdb::OPENVDB_FILE_VERSION_BOOST_UUID ? 16 : 0,
-                         "truncated in the header (UUID)") ||
-               !cur_read(c, &count, 4, "truncated in the file metadata")) {
-        err = c.what;
-    } else if (count < 0) {
-        err = "corrupt file metadata (negative count)";
-    } else {
-        /* File metadata: name, type name, then uint32 byte count + value. */
-        for (int32_t i = 0; i < count && err.empty(); i++) {
-            uint32_t nbytes;
-            if (!cur_string(c, NULL, "truncated in the file metadata") ||
-                !cur_string(c, NULL, "truncated in the file metadata") ||
-                !cur_u32(c, nbytes, "truncated in the file metadata") ||
-                !cur_skip(c, nbytes, "truncated in the file metadata"))
-                err = c.what;
-        }
-        if (err.empty() && !offsets) {
-            /* Stream-written file without offsets: nothing more to check
-             * cheaply; OpenVDB reads it sequentially. */
-        } else if (err.empty()) {
-            int32_t grids = 0;
-            if (!cur_read(c, &grids, 4, "truncated before the grid count")) {
-                err = c.what;
-            } else if (grids < 0) {
-                err = "corrupt grid count";
-            }
-            for (int32_t i = 0; i < grids && err.empty(); i++) {
-                int64_t gpos, bpos, epos;
-                std::string type, parent, why;
-                if (!cur_string(c, NULL, "truncated in a grid descriptor (name)") ||
-                    !cur_string(c, &type, "truncated in a grid descriptor (type)") ||
-                    (version >= openvdb::OPENVDB_FILE_VERSION_GRID_INSTANCING &&
-                     !cur_string(c, &parent, "truncated in a grid descriptor (parent)")) ||
-                    !cur_i64(c, gpos, "truncated in a grid descriptor (offsets)") ||
-                    !cur_i64(c, bpos, "truncated in a grid descriptor (offsets)") ||
-                    !cur_i64(c, epos, "truncated in a grid descriptor (offsets)")) {
-                    err = c.what;
-                } else if (!((uint64_t)gpos == c.pos && gpos <= bpos && bpos <= epos)) {
-                    snprintf(buf, sizeof buf, "corrupt offsets in grid descriptor %d", (int)i);
-                    err = buf;
-                } else if ((uint64_t)epos > c.size) {
-                    err = "truncated: grid " + std::to_string(i) + " ends at byte " +
-                          std::to_string(epos) + " but the file has " + std::to_string(c.size);
-                } else if (!grid_meta_fits(c, version, (uint64_t)epos)) {
-                    snprintf(buf, sizeof buf, "corrupt metadata in grid %d", (int)i);
-                    err = buf;
-                } else if (parent.empty() &&
-                           !root_counts_fit(c, version, major, minor, type, (uint64_t)bpos, why)) {
-                    err = why + " in grid " + std::to_string(i);
-                } else if (!cur_seek(c, (uint64_t)epos, "corrupt grid end offset")) {
-                    err = c.what;
-                }
-            }
-        }
-    }
-    fclose(fp);
-    return err;
-}
-
-
 
 /* OpenVDB's header holds a UUID it draws at random on every write (36
  * characters after magic, versions and the offsets flag: 21 bytes in).
@@ -671,9 +351,9 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
     wisp_grid *grid = NULL;
     try {
         vdb_init();
-        std::string bad = vdb_preflight(path);
-        if (!bad.empty())
-            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, bad.c_str());
+        const vdb_preflight_result pre = vdb_preflight(path);
+        if (!pre.error.empty())
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, pre.error.c_str());
         openvdb::io::File file(path);
         /* Delayed loading off: every byte is read now, under this try,
          * not later from a memory-mapped file that may have changed. */
@@ -709,15 +389,17 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                               "(scalar) values (the file's grids: %s)",
                               path, gn, found->valueType().c_str(), list_of(*meta).c_str());
         }
+        if (pre.unchecked.count(name)) {
+            file.close();
+            return host->fail(ctx, WISP_STATUS_PARSE,
+                              "%s: grid '%s' shares the tree of a grid whose tree wisp cannot check "
+                              "before OpenVDB reads it",
+                              path, gn);
+        }
         openvdb::FloatGrid::Ptr fg = openvdb::gridPtrCast<openvdb::FloatGrid>(file.readGrid(name));
         file.close();
         if (!fg)
             return host->fail(ctx, WISP_STATUS_PARSE, "%s: grid '%s' is not a float grid", path, gn);
-        /* before anything walks the tree (sdfToFogVolume, the active box) */
-        std::string tree_bad = root_problem(*fg);
-        if (!tree_bad.empty())
-            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'", path,
-                              tree_bad.c_str(), gn);
         if (!fg->transform().baseMap()->isLinear())
             return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "%s: grid '%s' has %s", path, gn,
                               transform_problem(fg->transform()).c_str());
@@ -792,6 +474,26 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
     return WISP_STATUS_OK;
 }
 
+/* A grid's active voxel count and their index box: from its tree, or
+ * without one from the statistics in its metadata (GridBase's
+ * file_voxel_count, file_bbox_min and file_bbox_max; none: 0 and empty). */
+uint64_t active_voxels(const openvdb::GridBase &g, bool tree, openvdb::CoordBBox &box)
+{
+    if (tree) {
+        box = g.evalActiveVoxelBoundingBox();
+        return (uint64_t)g.activeVoxelCount();
+    }
+    box = openvdb::CoordBBox();
+    auto n = g.getMetadata<openvdb::Int64Metadata>(openvdb::GridBase::META_FILE_VOXEL_COUNT);
+    auto lo = g.getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MIN);
+    auto hi = g.getMetadata<openvdb::Vec3IMetadata>(openvdb::GridBase::META_FILE_BBOX_MAX);
+    if (!n || n->value() <= 0)
+        return 0;
+    if (lo && hi)
+        box = openvdb::CoordBBox(openvdb::Coord(lo->value()), openvdb::Coord(hi->value()));
+    return (uint64_t)n->value();
+}
+
 void copy_name(char *dst, size_t len, const std::string &src)
 {
     snprintf(dst, len, "%s", src.c_str());
@@ -805,27 +507,27 @@ wisp_status vdb_list(const vdb_host *host, wisp_context *ctx, const char *path,
         return host->fail(ctx, WISP_STATUS_INVALID_ARGUMENT, "vdb: input path is empty");
     try {
         vdb_init();
-        std::string bad = vdb_preflight(path);
-        if (!bad.empty())
-            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, bad.c_str());
+        const vdb_preflight_result pre = vdb_preflight(path);
+        if (!pre.error.empty())
+            return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s", path, pre.error.c_str());
         openvdb::io::File file(path);
         file.open(/*delayLoad=*/false);
-        openvdb::GridPtrVecPtr grids = file.getGrids();
+        /* Trees the pre-flight could not check (points) are never read:
+         * then every grid is described from its metadata, whose statistics
+         * OpenVDB writes with each grid. */
+        const bool trees = pre.unchecked.empty();
+        openvdb::GridPtrVecPtr grids = trees ? file.getGrids() : file.readAllGridMetadata();
         file.close();
         for (size_t gi = 0; gi < grids->size() && gi < cap; gi++) {
             const openvdb::GridBase &g = *(*grids)[gi];
-            std::string tree_bad = root_problem_any(g);
-            if (!tree_bad.empty())
-                return host->fail(ctx, WISP_STATUS_PARSE, "%s: bad .vdb file: %s in grid '%s'",
-                                  path, tree_bad.c_str(), g.getName().c_str());
             wisp_vdb_grid_info *r = &out[gi];
             memset(r, 0, sizeof *r);
             r->size = sizeof *r;
             copy_name(r->name, sizeof r->name, g.getName());
             copy_name(r->value_type, sizeof r->value_type, g.valueType());
             copy_name(r->grid_class, sizeof r->grid_class, class_name(g));
-            r->active_voxels = (uint64_t)g.activeVoxelCount();
-            openvdb::CoordBBox box = g.evalActiveVoxelBoundingBox();
+            openvdb::CoordBBox box;
+            r->active_voxels = active_voxels(g, trees, box);
             r->empty = box.empty();
             const openvdb::math::Transform &xf = g.transform();
             if (!r->empty) {
