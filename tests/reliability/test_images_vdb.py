@@ -258,6 +258,22 @@ def test_vdb_blosc_chunk_claims_more_than_it_has(tmp, good_vdb, field, delta, ne
     refused_by_info_and_import(tmp, bytes(data), needle)
 
 
+@pytest.mark.parametrize("value", [-5.0, float("nan"), 1e300])
+def test_vdb_voxel_size_that_is_not_its_scale(tmp, good_vdb, value):
+    # A ScaleTranslateMap stores its voxel size beside its scale and OpenVDB
+    # reads both as stored: fuzz_vdb made one whose voxel size was
+    # -3 x 10^231 beside a scale of 1, and wisp placed the grid in a world
+    # box that ran backwards.  The pre-flight compares the two.
+    data = bytearray(good_vdb.read_bytes())
+    o = root_counts_offset(bytes(data)) - 8 - 6 * 24 + 2 * 24  # the map's voxel size
+    assert struct.unpack_from("<d", data, o)[0] == struct.unpack_from("<d", data, o - 24)[0]
+    struct.pack_into("<d", data, o, value)
+    (tmp / "t.vdb").write_bytes(bytes(data))
+    for cmd in (["info", tmp / "t.vdb"], ["import", tmp / "t.vdb", "-o", tmp / "s.json"]):
+        assert_bad_input(run(cmd), "t.vdb", "corrupt transform", "voxel size", "in grid 'density'")
+    assert not (tmp / "s.json").exists()
+
+
 def test_fuzzed_vdb_with_an_oversized_uncompressed_chunk(tmp):
     bad = Path(SOURCE_DIR) / "tests" / "data" / "bad" / "vdb_uncompressed_chunk_overflows_node.vdb"
     for cmd in (["info", bad], ["import", bad, "-o", tmp / "s.json"]):

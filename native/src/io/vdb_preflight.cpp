@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -118,6 +119,34 @@ bool grid_meta_fits(Cursor &c, uint32_t &flags)
     return ok;
 }
 
+/* A linear map's fields as the file gives them (math::ScaleMap and its
+ * kin store their voxel size beside their scale, and OpenVDB reads both
+ * as stored): every entry finite, and the voxel size the length of each
+ * index axis in the world, as OpenVDB computes it for a map it builds.
+ * A fuzzed file gave a scale of 1 and a voxel size of -3 x 10^231, and so
+ * a grid whose world box ran backwards.  "" when consistent. */
+std::string transform_consistent(const openvdb::math::Transform &xf)
+{
+    openvdb::math::MapBase::ConstPtr map = xf.baseMap();
+    if (!map->isLinear())
+        return "";
+    const openvdb::Mat4d m = map->getAffineMap()->getMat4();
+    const openvdb::Vec3d h = xf.voxelSize();
+    for (int a = 0; a < 3; a++) {
+        /* OpenVDB's matrices act on row vectors: index axis a is row a */
+        const double len = std::sqrt(m(a, 0) * m(a, 0) + m(a, 1) * m(a, 1) + m(a, 2) * m(a, 2));
+        bool ok = std::isfinite(len) && std::isfinite(h[a]) && std::isfinite(m(3, a)) &&
+                  std::fabs(h[a] - len) <= 1e-6 * len;
+        if (!ok)
+        {
+            char buf[160];
+            snprintf(buf, sizeof buf, "voxel size %g on axis %d is not its matrix's %g", h[a], a, len);
+            return "corrupt transform (a " + map->type() + " whose " + buf + ")";
+        }
+    }
+    return "";
+}
+
 /* The grid's transform, read by OpenVDB itself (math::Transform::read)
  * from a copy of at most 4 kB of its bytes, to learn its length: every map
  * OpenVDB knows is a name and a few hundred bytes at most. */
@@ -141,7 +170,8 @@ bool transform_fits(Cursor &c, uint32_t version, uint32_t major, uint32_t minor,
     try {
         openvdb::math::Transform xf;
         xf.read(ss);
-        return cur_seek(c, start + (uint64_t)ss.tellg(), "grid transform");
+        why = transform_consistent(xf);
+        return why.empty() && cur_seek(c, start + (uint64_t)ss.tellg(), "grid transform");
     } catch (...) {
         std::string type = head.substr(4, std::min<uint32_t>(name_len, 40));
         for (char &ch : type)
