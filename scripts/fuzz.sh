@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# scripts/fuzz.sh: bounded libFuzzer runs of the fuzz targets (all but
-# fuzz_vdb, labelled longrun: tests/fuzz/CMakeLists.txt says why), each
+# scripts/fuzz.sh: bounded libFuzzer runs of every fuzz target, each
 # printing its executions, executions per second and coverage.
 #
 #   bash scripts/fuzz.sh               build-fuzz with clang, then each target
@@ -25,8 +24,7 @@ t0=$SECONDS
 
 command -v clang >/dev/null || { echo "fuzz.sh: clang not found (bash scripts/dev.sh build installs it)" >&2; exit 1; }
 # OpenVDB on, so that fuzz_vdb is configured (without OpenVDB installed it
-# is left out); its bounded run is labelled longrun, not fuzz, and is not
-# built or run here (tests/fuzz/CMakeLists.txt says why).
+# is left out).
 cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DWISP_FUZZ=ON -DWISP_BUILD_TESTS=ON -DWISP_WITH_OPENVDB=ON \

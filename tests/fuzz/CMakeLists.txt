@@ -185,16 +185,6 @@ if(WISP_FUZZ)
               ${WISP_FUZZ_SECONDS} ${CMAKE_CURRENT_BINARY_DIR}/work/${t} ${CMAKE_CURRENT_SOURCE_DIR}
               ${fuzz_extra_${t}})
     math(EXPR fuzz_timeout "${WISP_FUZZ_SECONDS} + 120")
-    # fuzz.run.vdb is not in the bounded runs: OpenVDB 10 reads a chunk
-    # stored uncompressed into a buffer of the size it expects before it
-    # checks the size the file claims (io::bloscFromStream), a heap overflow
-    # that ASan reports within a minute or two of fuzzing, and a file
-    # written without grid offsets is not walked by wisp's pre-flight
-    # (docs/reliability.md).  Run it with ctest -L longrun.
-    set(fuzz_label fuzz)
-    if(t STREQUAL vdb)
-      set(fuzz_label longrun)
-    endif()
-    set_tests_properties(fuzz.run.${t} PROPERTIES LABELS ${fuzz_label} TIMEOUT ${fuzz_timeout})
+    set_tests_properties(fuzz.run.${t} PROPERTIES LABELS fuzz TIMEOUT ${fuzz_timeout})
   endforeach()
 endif()

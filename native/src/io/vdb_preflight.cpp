@@ -421,7 +421,7 @@ struct TreeWalk {
             return fail("truncated in the tree's root");
         if (buffers != 1)
             return fail("corrupt tree (its buffer count is " + std::to_string(buffers) +
-                        "; OpenVDB has written 1 since 2013)");
+                        "; OpenVDB writes 1)");
         const uint64_t need = (uint64_t)tiles * (12 + L.value_bytes + 1) + (uint64_t)children * 12;
         if (need > c.size - c.pos)
             return fail("corrupt tree (its root claims " + std::to_string(tiles) + " tiles and " +
