@@ -522,7 +522,19 @@ int cmd_import(int argc, char **argv)
         }
     }
     if ((s = wisp_scene_load(ctx, check_tmp ? check_tmp : tmp, &check))) {
-        rc = cli_status_exit(verb, ctx, s);
+        /* the scene written is wisp's, not the user's: name the input and
+         * say why, without the temporary file's name */
+        const char *why = wisp_context_last_error(ctx), *t = check_tmp ? check_tmp : tmp;
+        size_t tn = strlen(t);
+        if (!strncmp(why, t, tn) && why[tn] == ':') {
+            why += tn + 1;
+            while (*why >= '0' && *why <= '9')
+                why++;
+            why += *why == ':';
+            why += *why == ' ';
+        }
+        cli_error(verb, "%s: the scene made of it does not load: %s", probe, why);
+        rc = CLI_USAGE; /* bad input: exit 2 */
         goto done;
     }
     if (rename(tmp, out) != 0) {

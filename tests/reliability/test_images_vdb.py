@@ -302,6 +302,32 @@ def test_half_float_vdb_reads_its_values(tmp):
     assert abs(mean - expect) < 1e-6 * expect, (mean, expect)  # printed to 9 digits
 
 
+def test_vdb_grid_beyond_2_to_the_30_voxels_from_the_origin(tmp):
+    # OpenVDB's parallel copyToDense splits the box at (min + max) >> 1 in
+    # int32, which overflows for a box beyond 2^30 (fuzz_vdb's grid at
+    # z = 1.1 x 10^9 crashed `wisp info`): such a box is copied serially.
+    vdb = pytest.importorskip("pyopenvdb")
+    grid = vdb.FloatGrid()
+    grid.name = "density"
+    acc = grid.getAccessor()
+    z0 = 1107296256
+    values = {(0, 0, z0): 0.25, (1, 0, z0): 0.5, (0, 1, z0 + 1): 1.0, (1, 1, z0 + 1): 2.0}
+    for ijk, v in values.items():
+        acc.setValueOn(ijk, v)
+    vdb.write(str(tmp / "far.vdb"), grids=[grid])
+    r = run(["info", tmp / "far.vdb"])
+    assert r.rc == 0, r
+    assert "[0, 0, %d] to [1, 1, %d]" % (z0, z0 + 1) in r.out, r
+    mean = float(r.out.split("mean")[1].split()[0])
+    assert abs(mean - sum(values.values()) / 8) < 1e-7, r  # the 2 x 2 x 2 box
+    # a scene of it cannot be made: its bounds are floats, which cannot
+    # tell z = 1107296256 from z + 2; import says so naming the .vdb
+    r = run(["import", tmp / "far.vdb", "-o", tmp / "s.json"])
+    assert_bad_input(r, "far.vdb", "the scene made of it does not load", "bounds")
+    assert ".tmp" not in r.err, r
+    assert not (tmp / "s.json").exists()
+
+
 def with_grid_type(data, old, new):
     """The one-grid .vdb `data` with its descriptor's grid type `old`
     renamed `new`, and the grid's three byte positions moved to match."""

@@ -338,6 +338,20 @@ bool own_frame(const openvdb::math::Transform &xf, const openvdb::CoordBBox &box
     return true;
 }
 
+/* Whether TBB may split box as OpenVDB's parallel tools do: the splitting
+ * constructor of CoordBBox halves an axis at (min + max) >> 1 in int32,
+ * which overflows once both ends lie beyond 2^30 on one side (a fuzzed
+ * grid at z = 1.1 x 10^9 sent copyToDense's writes outside the dense
+ * block).  A box there is copied serially, which splits nothing. */
+bool splits_safely(const openvdb::CoordBBox &box)
+{
+    const openvdb::Int32 lim = (openvdb::Int32)1 << 30;
+    for (int a = 0; a < 3; a++)
+        if (box.min()[a] <= -lim || box.max()[a] >= lim)
+            return false;
+    return true;
+}
+
 wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
                      const wisp_vdb_read_options *opt, wisp_grid **out)
 {
@@ -428,7 +442,7 @@ wisp_status vdb_read(const vdb_host *host, wisp_context *ctx, const char *path,
         if (s != WISP_STATUS_OK)
             return s;
         DenseXYZ dense(box, grid->data);
-        openvdb::tools::copyToDense(*fg, dense);
+        openvdb::tools::copyToDense(*fg, dense, /*serial=*/!splits_safely(box));
         const size_t n = (size_t)d.x() * (size_t)d.y() * (size_t)d.z();
         for (size_t i = 0; i < n; i++) {
             float v = grid->data[i];
