@@ -153,6 +153,10 @@ typedef struct march_scratch {
     double *pov_c, *pov_o; /* pov37: C and O (3 each) at an interval's n + 1 base points */
     float *path_s, *path_mu; /* path: volume_count pending tentative collisions, their majorants */
     march_counters count;
+    /* scratch sits in an array, one per thread: this keeps a thread's
+     * counters, written as it marches, off the cache line that holds the
+     * next thread's pointers (false sharing) */
+    char pad[64];
 } march_scratch;
 
 /* Prepares the marcher for scene with the given integrator (EXACT or
