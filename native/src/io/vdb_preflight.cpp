@@ -18,7 +18,9 @@
 #include <cstring>
 #include <map>
 #include <sstream>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <type_traits>
 #include <vector>
 
@@ -31,12 +33,19 @@
 namespace {
 
 /* A bounds-checked cursor over the file.  `size` is the end of what may be
- * read: the file's end, or while a grid is walked, the grid's end. */
+ * read: the file's end, or while a grid is walked, the grid's end.  Reads
+ * go through a window of the file, so the walk's many small reads and
+ * skips (a leaf's mask, a chunk's header, then its bytes skipped) cost a
+ * pread per window, not a seek and a refill each. */
+enum { WINDOW = 1 << 16 };
+
 struct Cursor {
-    FILE *fp;
+    int fd;
     uint64_t size;
     uint64_t pos;
     const char *what; /* first failure, for the message */
+    std::vector<unsigned char> win; /* file bytes [win_at, win_at + win_len) */
+    uint64_t win_at, win_len;
 };
 
 bool cur_fail(Cursor &c, const char *what)
@@ -50,9 +59,22 @@ bool cur_read(Cursor &c, void *dst, uint64_t n, const char *what)
 {
     if (n > c.size - c.pos)
         return cur_fail(c, what);
-    if (n && fread(dst, 1, (size_t)n, c.fp) != (size_t)n)
-        return cur_fail(c, what);
-    c.pos += n;
+    unsigned char *out = static_cast<unsigned char *>(dst);
+    while (n) {
+        if (!(c.pos >= c.win_at && c.pos < c.win_at + c.win_len)) {
+            c.win.resize(WINDOW);
+            ssize_t got = pread(c.fd, c.win.data(), WINDOW, (off_t)c.pos);
+            if (got <= 0)
+                return cur_fail(c, what);
+            c.win_at = c.pos;
+            c.win_len = (uint64_t)got;
+        }
+        uint64_t k = std::min<uint64_t>(n, c.win_at + c.win_len - c.pos);
+        memcpy(out, c.win.data() + (c.pos - c.win_at), (size_t)k);
+        out += k;
+        c.pos += k;
+        n -= k;
+    }
     return true;
 }
 
@@ -61,8 +83,6 @@ bool cur_seek(Cursor &c, uint64_t to, const char *what)
     if (to > c.size)
         return cur_fail(c, what);
     c.pos = to;
-    if (fseeko(c.fp, (off_t)c.pos, SEEK_SET) != 0)
-        return cur_fail(c, what);
     return true;
 }
 
@@ -507,18 +527,18 @@ std::string grid_name(const std::string &unique)
 vdb_preflight_result vdb_preflight(const char *path)
 {
     vdb_preflight_result r;
-    FILE *fp = fopen(path, "rb");
-    if (!fp) {
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0) {
         r.error = std::string("cannot open: ") + strerror(errno);
         return r;
     }
     struct stat st;
-    if (fstat(fileno(fp), &st) != 0 || !S_ISREG(st.st_mode)) {
-        fclose(fp);
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
         r.error = "not a regular file";
         return r;
     }
-    Cursor c = {fp, (uint64_t)st.st_size, 0, NULL};
+    Cursor c = {fd, (uint64_t)st.st_size, 0, NULL, {}, 0, 0};
     std::string &err = r.error;
     int64_t magic = 0;
     uint32_t version = 0, major = 0, minor = 0;
@@ -607,6 +627,6 @@ vdb_preflight_result vdb_preflight(const char *path)
         if (offsets && !cur_seek(c, end, "corrupt grid end offset"))
             err = c.what;
     }
-    fclose(fp);
+    close(fd);
     return r;
 }
