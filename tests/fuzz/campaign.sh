@@ -129,6 +129,8 @@ while [ "$done_execs" -lt "$want" ]; do
     [ -n "$n" ] || n=$(sed -n 's/^#\([0-9]*\).*/\1/p' <<<"$last")
     for a in "$state"/artifacts/*; do
       [ -f "$a" ] || continue
+      case $a in *.kept) continue ;; esac # copied by an earlier stop
+      case ${a##*/} in slow-unit-*) mv "$a" "$a.kept"; continue ;; esac # slow, not wrong: -timeout decides
       cp "$a" "$here/regressions/$target/" && crashes=$((crashes + 1))
       mv "$a" "$a.kept"
     done
