@@ -15,13 +15,13 @@
  *     and re-read: that succeeds unless every voxel is 0 (zeros are
  *     OpenVDB's background, so the re-read's active box can only shrink).
  * The last two only for grids of at most FUZZ_VDB_DENSE_MAX voxels: a file
- * of two leaves far apart is a dense box of 10^7 voxels or more, which the
- * model and the writer take tens of seconds over under ASan, and their
- * handling of big grids is the unit tests' and the CLI tests' job; here it
- * is the reader's. */
+ * of two leaves far apart is a dense box of 10^6 voxels or more, which the
+ * model and the writer (OpenVDB's copyFromDense, instrumented here) take
+ * seconds over, and their handling of big grids is the unit tests' and the
+ * CLI tests' job; here it is the reader's. */
 #include "fuzz_common.h"
 
-#define FUZZ_VDB_DENSE_MAX ((size_t)1 << 21) /* 8 MB of floats */
+#define FUZZ_VDB_DENSE_MAX ((size_t)1 << 16) /* 40^3 voxels */
 
 static char in_path[600], out_path[600];
 
@@ -29,6 +29,10 @@ int LLVMFuzzerInitialize(int *argc, char ***argv);
 int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
     (void)argc, (void)argv;
+    /* A 10 kB file's tiles can make a dense box of 10^8 voxels: above
+     * 16 MiB the reader's refusal (the memory limit, named) is what such
+     * files test, not a 400 MB copy under the sanitizers. */
+    setenv("WISP_MAX_ALLOC", "16777216", 0);
     fuzz_limit_memory();
 #ifdef FUZZ_VDB_MODULE
     setenv("WISP_VDB_MODULE", FUZZ_VDB_MODULE, 0);
