@@ -153,7 +153,8 @@ if(WISP_FUZZ)
       ${PROJECT_SOURCE_DIR}/native/src/io/vdb_preflight.cpp)
     set_target_properties(wisp_fuzz_vdb PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     target_compile_options(wisp_fuzz_vdb PRIVATE -fsanitize=fuzzer-no-link ${fuzz_flags}
-      -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/sanitize_ignore.txt)
+      -fsanitize-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/sanitize_ignore.txt
+      -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_SOURCE_DIR}/coverage_ignore.txt)
     target_link_options(wisp_fuzz_vdb PRIVATE -fsanitize=${WISP_FUZZ_SANITIZE})
     target_compile_definitions(wisp_fuzz_vdb PRIVATE WISP_BUILDING_LIBRARY)
     target_include_directories(wisp_fuzz_vdb PRIVATE ${PROJECT_SOURCE_DIR}/native/include
