@@ -191,7 +191,12 @@ bool transform_fits(Cursor &c, uint32_t version, uint32_t major, uint32_t minor,
         openvdb::math::Transform xf;
         xf.read(ss);
         why = transform_consistent(xf);
-        return why.empty() && cur_seek(c, start + (uint64_t)ss.tellg(), "grid transform");
+        if (!why.empty())
+            return false;
+        if (cur_seek(c, start + (uint64_t)ss.tellg(), "grid transform"))
+            return true;
+        why = "truncated in the grid's transform";
+        return false;
     } catch (...) {
         std::string type = head.substr(4, std::min<uint32_t>(name_len, 40));
         for (char &ch : type)
@@ -204,9 +209,10 @@ bool transform_fits(Cursor &c, uint32_t version, uint32_t major, uint32_t minor,
 
 /* What OpenVDB's standard tree of one grid type reads, taken from its
  * types (a grid type of openvdb::GridTypes whose leaves are LeafNode's, so
- * not the two points grids): the value's size in a tile, in a chunk (a half float when the
- * grid is saved as half and its type is real, io::RealToHalf), the kind of
- * leaf, and the log2 sizes of the two internal levels and the leaf. */
+ * not the two points grids): the value's size in a tile, in a chunk (a
+ * half float when the grid is saved as half and its type is real,
+ * io::RealToHalf), the kind of leaf, and the log2 sizes of the two
+ * internal levels and the leaf. */
 enum LeafKind { LEAF_VALUES, LEAF_BOOL, LEAF_MASK };
 
 struct TreeLayout {
