@@ -107,8 +107,9 @@ static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const cam
 {
     double mean = 0.0, m2 = 0.0; /* Welford's running mean and sum of squared deviations */
     for (int s = 0; s < RENDER_PILOT; s++) {
-        float x, y;
-        camera_sample_round(i, j, s, 0, RENDER_PILOT, im->width, im->height, &x, &y);
+        float x = 0.0f, y = 0.0f; /* path places its own samples: render_sample */
+        if (mc->integrator != WISP_INTEGRATOR_PATH)
+            camera_sample_round(i, j, s, 0, RENDER_PILOT, im->width, im->height, &x, &y);
         vec3 c = render_sample(mc, sc, rig, im, i, j, s, x, y);
         double g = ((double)c.x + (double)c.y + (double)c.z) / 3.0;
         if (!isfinite(g))
@@ -128,8 +129,9 @@ static int render_pixel_target(const march_ctx *mc, march_scratch *sc, const cam
     for (int s0 = RENDER_PILOT; s0 < RENDER_PILOT + n; s0 += RENDER_ROUND) {
         int nr = RENDER_PILOT + n - s0 < RENDER_ROUND ? RENDER_PILOT + n - s0 : RENDER_ROUND;
         for (int s = s0; s < s0 + nr; s++) {
-            float x, y;
-            camera_sample_round(i, j, s, s0, nr, im->width, im->height, &x, &y);
+            float x = 0.0f, y = 0.0f;
+            if (mc->integrator != WISP_INTEGRATOR_PATH)
+                camera_sample_round(i, j, s, s0, nr, im->width, im->height, &x, &y);
             sum = v3_add(sum, render_sample(mc, sc, rig, im, i, j, s, x, y));
         }
     }
@@ -155,8 +157,9 @@ static void render_tile(const march_ctx *mc, march_scratch *sc, const camera_rig
                 *rays += (uint64_t)render_pixel_target(mc, sc, rig, im, spp, target, i, j, &sum);
             } else {
                 for (int s = 0; s < spp; s++) {
-                    float x, y;
-                    camera_sample(i, j, s, spp, im->width, im->height, &x, &y);
+                    float x = 0.0f, y = 0.0f; /* path places its own samples: render_sample */
+                    if (mc->integrator != WISP_INTEGRATOR_PATH)
+                        camera_sample(i, j, s, spp, im->width, im->height, &x, &y);
                     sum = v3_add(sum, render_sample(mc, sc, rig, im, i, j, s, x, y));
                 }
                 sum = v3_scale(sum, 1.0f / (float)spp);
