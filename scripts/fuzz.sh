@@ -37,7 +37,8 @@ ctest --test-dir "$dir" -L fuzz --output-on-failure -j "$jobs"
 rc=$?
 echo
 echo "fuzz.sh summary ($((SECONDS - t0)) s, $seconds s per target, ${jobs} at a time; load $(cut -d' ' -f1 /proc/loadavg)):"
-grep -hE '^fuzz\.run\.[a-z0-9_]+: executions ' "$dir"/Testing/Temporary/LastTest.log 2>/dev/null |
+# (-o: OpenVDB's logger can leave a colour reset at the start of the line)
+grep -hoE 'fuzz\.run\.[a-z0-9_]+: executions .*' "$dir"/Testing/Temporary/LastTest.log 2>/dev/null |
   sed 's/^/  /' || true
 if [ $rc -ne 0 ]; then
   echo "fuzz.sh: FAILED: see build-fuzz/tests/fuzz/work/<target>/artifacts/ and copy each input into tests/fuzz/regressions/<target>/"
