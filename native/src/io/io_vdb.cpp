@@ -1,7 +1,8 @@
 /* io_vdb.cpp: .vdb read/write over OpenVDB, the module libwisp_vdb.so
  * that vdb_loader.c opens on first use (vdb_module.h says why it is a
- * module); with vdb_preflight.cpp, the only C++ in wisp.  It calls nothing of libwisp directly: errors,
- * grids and files go through the host table it is handed.
+ * module); with vdb_preflight.cpp, the only C++ in wisp.  It calls nothing
+ * of libwisp directly: errors, grids and files go through the host table
+ * it is handed.
  *
  * Built only when CMake finds OpenVDB; otherwise the loader reports that
  * .vdb files are unavailable.  No exception ever leaves this file: each
@@ -26,7 +27,6 @@
 #include <exception>
 #include <sstream>
 #include <string>
-#include <sys/stat.h>
 
 /* wisp builds with -fvisibility=hidden; OpenVDB's grid-type registry relies
  * on its templates' static members being shared with libopenvdb.so, and
