@@ -31,8 +31,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
     (void)argc, (void)argv;
     /* A 10 kB file's tiles can make a dense box of 10^8 voxels: above
      * 1 MiB the reader's refusal (the memory limit, named) is what such
-     * files test, not a 400 MB copy under the sanitizers
-     * and the coverage callbacks of every voxel loop. */
+     * files test, not a 400 MB copy under the sanitizers and the coverage
+     * callbacks of every voxel loop. */
     setenv("WISP_MAX_ALLOC", "1048576", 0);
     fuzz_limit_memory();
 #ifdef FUZZ_VDB_MODULE

@@ -329,15 +329,82 @@ def test_vdb_grid_beyond_2_to_the_30_voxels_from_the_origin(tmp):
 
 
 def with_grid_type(data, old, new):
-    """The one-grid .vdb `data` with its descriptor's grid type `old`
-    renamed `new`, and the grid's three byte positions moved to match."""
-    key = struct.pack("<I", len(old)) + old
-    i = data.index(key)
-    j = i + len(key) + 4 + struct.unpack_from("<I", data, i + len(key))[0]  # after the parent
+    """The .vdb `data` (written with grid offsets) with its first
+    descriptor's grid type `old` renamed `new`, and every grid's three byte
+    positions moved to match: each descriptor is a name, a type and an
+    instance parent, then the grid's, block's and end's positions (0 for an
+    instance's block), and the next descriptor follows the grid's end."""
+    def u32(o):
+        return struct.unpack_from("<I", data, o)[0]
+
+    def string(o):
+        return o + 4 + u32(o)
+
+    o = 8 + 4 + 4 + 4 + 1 + 36  # magic, file and library versions, offsets flag, UUID
+    count, o = u32(o), o + 4
+    for _ in range(count):      # file metadata: name, type, byte count + value
+        o = string(string(o))
+        o += 4 + u32(o)
+    grids, o = u32(o), o + 4
+    at, descs = None, []
+    for _ in range(grids):
+        t = string(o)                  # the type, after the name
+        if at is None:
+            assert data[t + 4:string(t)] == old, data[t + 4:string(t)]
+            at = t
+        j = string(string(t))          # after the parent
+        descs.append(j)
+        o = struct.unpack_from("<q", data, j + 16)[0]  # the grid's end: the next descriptor
     delta = len(new) - len(old)
-    offsets = [v + delta for v in struct.unpack_from("<3q", data, j)]
-    return (data[:i] + struct.pack("<I", len(new)) + new + data[i + len(key):j] +
-            struct.pack("<3q", *offsets) + data[j + 24:])
+    out = bytearray(data)
+    for j in descs:
+        struct.pack_into("<3q", out, j, *[v + delta if v else 0
+                                          for v in struct.unpack_from("<3q", data, j)])
+    return bytes(out[:at]) + struct.pack("<I", len(new)) + new + bytes(out[at + 4 + len(old):])
+
+
+def instanced_vdb(path):
+    """pyopenvdb's file of a grid 'other' and a grid 'density' sharing its
+    tree (io::Archive writes the second as an instance: no tree, block
+    position 0)."""
+    vdb = pytest.importorskip("pyopenvdb")
+    grid = vdb.FloatGrid()
+    grid.name = "other"
+    acc = grid.getAccessor()
+    for i in range(4):
+        acc.setValueOn((i, 0, 0), 0.25 * (i + 1))
+    inst = grid.copy()
+    inst.name = "density"
+    vdb.write(str(path), grids=[grid, inst])
+    return path
+
+
+def test_vdb_instance_grid_reads_its_parents_tree(tmp):
+    # The pre-flight refused every instanced file ("corrupt offsets") for
+    # its instance's block position 0.
+    path = instanced_vdb(tmp / "inst.vdb")
+    r = run(["info", path])
+    assert r.rc == 0, r
+    assert "grid 'other': float" in r.out and "grid 'density': float" in r.out, r
+    mean = float(r.out.split("mean")[1].split()[0])
+    assert abs(mean - 0.625) < 1e-7, r  # 0.25 + 0.5 + 0.75 + 1 over the 4 x 1 x 1 box
+    r = run(["import", path, "-o", tmp / "s.json"])
+    assert r.rc == 0, r
+
+
+def test_vdb_instance_of_a_tree_the_walk_does_not_know(tmp):
+    # 'density' is a float grid, but its tree is its parent's, typed as a
+    # points tree the walk does not check: the tree is never read.  import
+    # refuses it; info lists the grids from their metadata, where an
+    # instance has no statistics, so it shows 'density' as empty (a known
+    # limit of the metadata listing) and reads nothing.
+    data = instanced_vdb(tmp / "inst.vdb").read_bytes()
+    (tmp / "p.vdb").write_bytes(with_grid_type(data, b"Tree_float_5_4_3", b"Tree_ptidx32_5_4_3"))
+    r = run(["import", tmp / "p.vdb", "-o", tmp / "s.json"])
+    assert_bad_input(r, "p.vdb", "grid 'density' shares the tree of a grid whose tree")
+    assert not (tmp / "s.json").exists()
+    r = run(["info", tmp / "p.vdb"])
+    assert r.rc == 0 and "grid 'other': ptidx32" in r.out, r
 
 
 def test_vdb_grid_of_a_tree_the_walk_does_not_know(tmp, good_vdb):

@@ -601,7 +601,10 @@ vdb_preflight_result vdb_preflight(const char *path)
         const std::string named = "grid '" + grid_name(name) + "' (number " + std::to_string(i) + ")";
         uint64_t end = c.size;
         if (offsets) {
-            if (!((uint64_t)gpos == c.pos && gpos <= bpos && bpos <= epos)) {
+            /* an instance has no tree, so no block: Archive::writeGridInstance
+             * leaves its block position 0 */
+            const bool block = (gpos <= bpos && bpos <= epos) || (!parent.empty() && bpos == 0);
+            if (!((uint64_t)gpos == c.pos && gpos <= epos && block)) {
                 err = "corrupt offsets in grid descriptor " + std::to_string(i);
                 break;
             }
