@@ -120,6 +120,27 @@ def test_truncated_vdb(tmp, good_vdb, fraction):
     assert_bad_input(r, "t.vdb")
 
 
+def vdb_u32(data, o):
+    return struct.unpack_from("<I", data, o)[0]
+
+
+def vdb_string_end(data, o):
+    """The end of the string at o (a uint32 length, then its bytes)."""
+    return o + 4 + vdb_u32(data, o)
+
+
+def vdb_grid_count_offset(data):
+    """Byte offset of a .vdb's grid count: io::Archive's header (magic, file
+    and library versions, offsets flag, UUID), then the file's metadata
+    (per entry a name, a type, a byte count and the value)."""
+    o = 8 + 4 + 4 + 4 + 1 + 36
+    count, o = vdb_u32(data, o), o + 4
+    for _ in range(count):
+        o = vdb_string_end(data, vdb_string_end(data, o))
+        o += 4 + vdb_u32(data, o)
+    return o
+
+
 def root_counts_offset(data):
     """Byte offset of the first grid's root tile count in a .vdb that wisp
     wrote (one float grid, an axis-aligned scale-translate map): the layout
@@ -127,16 +148,12 @@ def root_counts_offset(data):
     transform, Tree::readTopology's buffer count and the root's background
     value."""
     def u32(o):
-        return struct.unpack_from("<I", data, o)[0]
+        return vdb_u32(data, o)
 
     def string(o):
-        return o + 4 + u32(o)
+        return vdb_string_end(data, o)
 
-    o = 8 + 4 + 4 + 4 + 1 + 36  # magic, file and library versions, offsets flag, UUID
-    count, o = u32(o), o + 4
-    for _ in range(count):      # file metadata: name, type, byte count + value
-        o = string(string(o))
-        o += 4 + u32(o)
+    o = vdb_grid_count_offset(data)
     assert u32(o) >= 1
     o = string(string(string(o + 4)))  # grid count; name, type, instance parent
     o = struct.unpack_from("<q", data, o)[0]  # the grid's position
@@ -334,18 +351,11 @@ def with_grid_type(data, old, new):
     positions moved to match: each descriptor is a name, a type and an
     instance parent, then the grid's, block's and end's positions (0 for an
     instance's block), and the next descriptor follows the grid's end."""
-    def u32(o):
-        return struct.unpack_from("<I", data, o)[0]
-
     def string(o):
-        return o + 4 + u32(o)
+        return vdb_string_end(data, o)
 
-    o = 8 + 4 + 4 + 4 + 1 + 36  # magic, file and library versions, offsets flag, UUID
-    count, o = u32(o), o + 4
-    for _ in range(count):      # file metadata: name, type, byte count + value
-        o = string(string(o))
-        o += 4 + u32(o)
-    grids, o = u32(o), o + 4
+    o = vdb_grid_count_offset(data)
+    grids, o = vdb_u32(data, o), o + 4
     at, descs = None, []
     for _ in range(grids):
         t = string(o)                  # the type, after the name
