@@ -1,11 +1,15 @@
 /* test_render_msgrid.c: the exact integrator's multiple-scattering grid
  * against the path integrator, its reference.
  *
- * A uniform box of optical depth 3 and albedo 0.9 (HG g = 0.3), lit from
- * the side by a sun, and the same box under a constant sky that lights it
- * (sky_light, no sun): the exact integrator with the grid must come within
- * MAE 0.02 of the path integrator's image (64 bounces) and within 5% of
- * its mean inside the box (the approximation's bound), the path's own noise
+ * A uniform box of optical depth 3 and albedo 0.9 (HG g = 0.3) under each
+ * kind of light the grid's photons carry (march_photon.h) and each source
+ * its camera paths gather: a sun from the side; a constant sky that lights
+ * it (sky_light, no sun); a point light with POV-Ray's inverse-square fade;
+ * a sun of 10 degrees' diameter over a ground plane, which shadows the
+ * photons from below and reflects the sun into the box; and a box that
+ * also emits.  The exact integrator with the grid must come within MAE
+ * 0.02 of the path integrator's image (64 bounces) and within 5% of its
+ * mean inside the box (the approximation's bound), the path's own noise
  * measured from two seeds and added to the bound (the reference is the
  * mean of the two); without the grid the exact integrator misses by far
  * (the test sees what the grid adds).  The grid is the same for 1 and 2
@@ -26,14 +30,14 @@ static const char *scene =
     " \"image\": {\"width\": 32, \"height\": 24}, \"background\": [0.4, 0.5, 0.65], \"ambient\": 0, %s"
     " \"volumes\": [{\"model\": \"uniform\", \"bounds\": {\"min\": [-1, -1, -1], \"max\": [1, 1, 1]},"
     "   \"params\": {\"density\": 1.5}, \"optics\": {\"absorption\": 0.1, \"scattering\": 0.9,"
-    "   \"phase\": {\"type\": \"hg\", \"g\": 0.3}}}],"
+    "   \"phase\": {\"type\": \"hg\", \"g\": 0.3}%s}}],"
     " \"march\": {\"integrator\": \"%s\", \"shadows\": \"rays\", \"seed\": %d%s}}";
 
-static wisp_image *render(wisp_context *ctx, const char *light, const char *integ, int seed,
-                          const char *ms, int spp)
+static wisp_image *render(wisp_context *ctx, const char *light, const char *optics, const char *integ,
+                          int seed, const char *ms, int spp)
 {
     char json[2048];
-    snprintf(json, sizeof json, scene, light, integ, seed, ms);
+    snprintf(json, sizeof json, scene, light, optics, integ, seed, ms);
     wisp_scene *s = ru_scene(ctx, json);
     if (!s)
         return NULL;
@@ -80,14 +84,21 @@ int main(void)
     wisp_context_set_threads(ctx, 2);
     const char *lights[] = {
         "\"lights\": [{\"type\": \"directional\", \"direction\": [1, 0.6, -0.5], \"color\": [1, 1, 1]}],",
-        "\"lights\": [], \"sky_light\": true,"};
-    const char *names[] = {"sun", "sky"};
+        "\"lights\": [], \"sky_light\": true,",
+        "\"lights\": [{\"type\": \"point\", \"position\": [-2.5, -2, 1.5], \"color\": [3, 3, 3],"
+        " \"fade_distance\": 2, \"fade_power\": 2}],",
+        "\"lights\": [{\"type\": \"directional\", \"direction\": [1, 0.6, -0.5], \"color\": [1, 1, 1],"
+        " \"angle\": 10}], \"solids\": [{\"type\": \"plane\", \"normal\": [0, 0, 1], \"offset\": -1.3,"
+        " \"material\": {\"color\": [0.8, 0.8, 0.8], \"ambient\": 0, \"diffuse\": 0.9}}],",
+        "\"lights\": [{\"type\": \"directional\", \"direction\": [1, 0.6, -0.5], \"color\": [1, 1, 1]}],"};
+    const char *optics[] = {"", "", "", "", ", \"emission\": [0.3, 0.15, 0.05]"};
+    const char *names[] = {"sun", "sky", "point", "disc sun, ground", "sun, emission"};
     const char *grid = ", \"multiple_scattering\": {\"res\": 24, \"paths\": 64}";
-    for (int l = 0; l < 2; l++) {
-        wisp_image *p1 = render(ctx, lights[l], "path", 1, "", 512);
-        wisp_image *p2 = render(ctx, lights[l], "path", 2, "", 512);
-        wisp_image *ms = render(ctx, lights[l], "exact", 1, grid, 4);
-        wisp_image *ss = render(ctx, lights[l], "exact", 1, "", 4);
+    for (int l = 0; l < 5; l++) {
+        wisp_image *p1 = render(ctx, lights[l], optics[l], "path", 1, "", 512);
+        wisp_image *p2 = render(ctx, lights[l], optics[l], "path", 2, "", 512);
+        wisp_image *ms = render(ctx, lights[l], optics[l], "exact", 1, grid, 4);
+        wisp_image *ss = render(ctx, lights[l], optics[l], "exact", 1, "", 4);
         if (!p1 || !p2 || !ms || !ss)
             break;
         /* the mean of two seeds has half the variance of one: its noise
@@ -107,9 +118,9 @@ int main(void)
         wisp_image_destroy(ss);
     }
     /* the grid does not depend on the thread count */
-    wisp_image *a = render(ctx, lights[0], "exact", 1, grid, 1);
+    wisp_image *a = render(ctx, lights[0], optics[0], "exact", 1, grid, 1);
     wisp_context_set_threads(ctx, 1);
-    wisp_image *b = render(ctx, lights[0], "exact", 1, grid, 1);
+    wisp_image *b = render(ctx, lights[0], optics[0], "exact", 1, grid, 1);
     if (a && b) {
         size_t n = (size_t)wisp_image_width(a) * (size_t)wisp_image_height(a) * 3 * sizeof(float);
         CHECK(!memcmp(wisp_image_pixels_const(a), wisp_image_pixels_const(b), n));

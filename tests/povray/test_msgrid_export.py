@@ -12,11 +12,13 @@
   made fine (intervals 40, where POV-Ray's method-3 bias is small) its mean
   over the cloud is the path integrator's within 5%, the bound the
   approximation is held to against path (docs/rendering.md 2.4) under the
-  sun (msgrid_hg: measured 1.022); and without the grid it is a fraction
-  of it (single scattering, measured 0.22).  Under the sky the sky's own
-  single scattering is lost (POV-Ray has no light that lights media alone):
-  the mean is then the path integrator's less the sky's single scattering
-  (from wisp `exact` with and without sky_light), within 5%.
+  sun (msgrid_hg: measured 1.030, J turned towards the camera; 1.07 when
+  J was written the same in every direction); and without the grid it is
+  a fraction of it (single scattering, measured 0.22).  Under the sky the
+  sky's own single scattering is lost (POV-Ray has no light that lights
+  media alone): the mean is then the path integrator's less the sky's
+  single scattering (from wisp `exact` with and without sky_light), within
+  5% (measured 1.035).
 - A volume name whose grid df3 would overwrite another volume's df3 is bad
   input: exit 2, nothing written.
 """

@@ -8,27 +8,37 @@
  *   S += sigma_s J(p),   J(p) = (1 / 4 pi) integral of L_s(p, w) dw,
  * L_s the radiance arriving at p that has scattered at least once on the
  * way (the exact integrator already has what arrives unscattered: the
- * lights and the sky light, shadowed).  J at a node is the mean of paths
- * traced from the node by the path integrator (march_path.h) in `paths`
- * directions spread over the sphere, their unscattered part left out; so
- * the grid is the path integrator's light with three approximations: the
- * last scattering keeps only the phase's first two Legendre terms (the
- * grid also keeps F = (1 / 4 pi) integral of L_s w dw of the grey part);
- * J and F vary trilinearly between nodes; and the grid's paths scatter by
+ * lights and the sky light, shadowed).  The lights' part of J comes from
+ * photons (march_photon.h), nodes x paths / 8 of them: each collision of a
+ * photon that has scattered scores the nodes of its cell, and a node holds
+ * the fluence's mean over its trilinear tent, weighted by the square root
+ * of the density (march_msgrid.c says why).  The sources photons do not
+ * carry (emission, the thesis's ambient, light reflected by solids) come
+ * from `paths` camera paths of the path integrator (march_path.h) traced
+ * from every node that can be read, in directions spread over the sphere,
+ * as does all of J where light tracing cannot stand for the path
+ * integrator (march_photon_usable, or a volume flat on an axis).  So the
+ * grid is the path integrator's light with three approximations: the last
+ * scattering keeps only the phase's first two Legendre terms (the grid
+ * also keeps F = (1 / 4 pi) integral of L_s w dw of the grey part); J and
+ * F are tent means between nodes; and the grid's light scatters by
  * Henyey-Greenstein of the phase's mean cosine (phase_pov_equivalent),
  * since light scattered many times keeps little of a phase beyond its
  * first moment (the similarity relations), while a water droplet's
  * forward spike (k ~ 10^4) would fill the grid with fireflies.
- * Nodes where the density bound is 0 on every side get no paths. */
+ * For the pov37 integrator, which reads J alone as POV-Ray's isotropic
+ * emission does, each node's J is turned towards the scene's camera: the
+ * P1 factor of march_msgrid_light for the view direction to the node. */
 #ifndef WISP_MARCH_MSGRID_H
 #define WISP_MARCH_MSGRID_H
 
 #include "march.h"
 
 /* Builds every scattering volume's grid (res nodes along its longest side,
- * paths per node), in parallel over nodes with the given scratch per
- * thread; node streams are keyed by volume and node, so the grid is the
- * same for any thread count.  Needs the majorant grids (march_path_prepare).
+ * paths per node), in parallel with the given scratch per thread; photon
+ * streams are keyed by photon, node streams by volume and node, and the
+ * photons' sums are added as integers, so the grid is the same for any
+ * thread count.  Needs the majorant grids (march_path_prepare).
  * progress is polled for a cancel.  Returns CANCELLED or OUT_OF_MEMORY. */
 wisp_status march_msgrid_build(march_ctx *mc, march_scratch *scratch, int nthreads, int res, int paths,
                                wisp_progress_fn progress, void *user);
@@ -40,8 +50,14 @@ static inline int march_msgrid_res(const wisp_scene *scene)
     return scene->march.ms_res > 0 ? scene->march.ms_res : MARCH_MS_DEFAULT_RES;
 }
 
-/* The trilinear blend of vals (a grid of g's shape) at p inside the bounds. */
-static inline vec3 march_msgrid_lerp(const march_msgrid *g, const vec3 *vals, vec3 p)
+/* Where p falls among the grid's nodes: the first node's index and the
+ * eight trilinear weights, x fastest (march_msgrid_blend). */
+typedef struct msgrid_at {
+    size_t base, sy, sz;
+    float w[8];
+} msgrid_at;
+
+static inline msgrid_at march_msgrid_at(const march_msgrid *g, vec3 p)
 {
     float u = (p.x - g->origin.x) * g->inv_h.x, v = (p.y - g->origin.y) * g->inv_h.y,
           w = (p.z - g->origin.z) * g->inv_h.z;
@@ -54,14 +70,33 @@ static inline vec3 march_msgrid_lerp(const march_msgrid *g, const vec3 *vals, ve
     j = j > ny - 2 ? ny - 2 : j;
     k = k > nz - 2 ? nz - 2 : k;
     float a = u - (float)i, b = v - (float)j, c = w - (float)k;
-    size_t sy = (size_t)nx, sz = (size_t)nx * (size_t)ny;
-    const vec3 *q = vals + (size_t)i + sy * (size_t)j + sz * (size_t)k;
-    vec3 c00 = v3_add(q[0], v3_scale(v3_sub(q[1], q[0]), a));
-    vec3 c10 = v3_add(q[sy], v3_scale(v3_sub(q[sy + 1], q[sy]), a));
-    vec3 c01 = v3_add(q[sz], v3_scale(v3_sub(q[sz + 1], q[sz]), a));
-    vec3 c11 = v3_add(q[sz + sy], v3_scale(v3_sub(q[sz + sy + 1], q[sz + sy]), a));
-    vec3 c0 = v3_add(c00, v3_scale(v3_sub(c10, c00), b)), c1 = v3_add(c01, v3_scale(v3_sub(c11, c01), b));
-    return v3_add(c0, v3_scale(v3_sub(c1, c0), c));
+    msgrid_at at;
+    at.sy = (size_t)nx;
+    at.sz = (size_t)nx * (size_t)ny;
+    at.base = (size_t)i + at.sy * (size_t)j + at.sz * (size_t)k;
+    float a0 = 1.0f - a, b0 = 1.0f - b, c0 = 1.0f - c;
+    at.w[0] = a0 * b0 * c0, at.w[1] = a * b0 * c0, at.w[2] = a0 * b * c0, at.w[3] = a * b * c0;
+    at.w[4] = a0 * b0 * c, at.w[5] = a * b0 * c, at.w[6] = a0 * b * c, at.w[7] = a * b * c;
+    return at;
+}
+
+/* The trilinear blend of vals (a grid of g's shape) at a point. */
+static inline vec3 march_msgrid_blend(const msgrid_at *at, const vec3 *vals)
+{
+    const vec3 *q = vals + at->base;
+    const vec3 *c[8] = {q, q + 1, q + at->sy, q + at->sy + 1, q + at->sz, q + at->sz + 1, q + at->sz + at->sy,
+                        q + at->sz + at->sy + 1};
+    vec3 r = v3(0, 0, 0);
+    for (int n = 0; n < 8; n++)
+        r = v3_madd(r, *c[n], at->w[n]);
+    return r;
+}
+
+/* The trilinear blend of vals (a grid of g's shape) at p inside the bounds. */
+static inline vec3 march_msgrid_lerp(const march_msgrid *g, const vec3 *vals, vec3 p)
+{
+    msgrid_at at = march_msgrid_at(g, p);
+    return march_msgrid_blend(&at, vals);
 }
 
 /* The multiply scattered light scattered towards the eye at p, seen along
@@ -70,14 +105,17 @@ static inline vec3 march_msgrid_lerp(const march_msgrid *g, const vec3 *vals, ve
  * over the grid's J and F (the P1 approximation):
  *   J + 3 <alpha> F . d,
  * F scaling the grey part of J and at most J / 3 long, so the factor lies
- * in [1 - <alpha>, 1 + <alpha>]. */
+ * in [1 - <alpha>, 1 + <alpha>]; an isotropic phase reads J alone. */
 static inline vec3 march_msgrid_light(const march_msgrid *g, vec3 p, vec3 d, float mean_cos)
 {
-    vec3 J = march_msgrid_lerp(g, g->node, p);
+    msgrid_at at = march_msgrid_at(g, p);
+    vec3 J = march_msgrid_blend(&at, g->node);
     float grey = (J.x + J.y + J.z) * (1.0f / 3.0f);
     if (!(grey > 0.0f))
         return v3(0, 0, 0);
-    vec3 F = march_msgrid_lerp(g, g->flux, p);
+    if (mean_cos == 0.0f)
+        return J;
+    vec3 F = march_msgrid_blend(&at, g->flux);
     /* a P1 radiance J + 3 F.w is nowhere negative only for |F| <= J / 3:
      * a larger F is the grid's noise, and is cut back to that */
     float fl = v3_len(F);

@@ -10,17 +10,6 @@
 #include "solid.h"
 
 #define PATH_PI 3.14159265f
-/* Bounces before Russian roulette may end a path: the first few carry
- * most of a cloud's light and are always followed. */
-#define PATH_RR_BOUNCES 3
-/* Null collisions one path draws at most (MARCH_MAX_STEPS, the marcher's
- * own guard; transmittance estimates have the same cap in
- * march_majorant_transmittance): where a majorant lies far above the
- * density it bounds (a model's max_density of 1e6 over a box that is
- * mostly empty) nearly every collision is null, and a free flight would
- * draw majorant x length of them (billions).  At the cap the path ends
- * where it is: biased, but the render ends. */
-#define PATH_MAX_NULLS MARCH_MAX_STEPS
 
 static float vmax(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
 
@@ -38,21 +27,6 @@ wisp_status march_path_prepare(march_ctx *mc)
     return WISP_STATUS_OK;
 }
 
-/* The next tentative collision in volume mv along o + s d, s in (s0, s1):
- * the majorant grid lies in the volume's own frame (march_volume_ray). */
-static int next_collision(const march_volume *mv, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
-                          float *s, float *mu)
-{
-    march_volume_ray(mv, &o, &d);
-    return march_majorant_next(&mv->maj, o, d, s0, s1, r, s, mu);
-}
-
-static float density_at(const march_ctx *mc, march_scratch *sc, const march_volume *mv, vec3 p)
-{
-    float d;
-    march_density(mc, sc, mv, 1, &p.x, &p.y, &p.z, &d);
-    return d;
-}
 
 /* A density read on a shadow ray (march_majorant_transmittance). */
 typedef struct shadow_read {
@@ -65,7 +39,7 @@ typedef struct shadow_read {
 static float shadow_density(void *user, float s)
 {
     const shadow_read *q = user;
-    return density_at(q->mc, q->sc, q->mv, v3_madd(q->p, q->dir, s));
+    return march_path_density(q->mc, q->sc, q->mv, v3_madd(q->p, q->dir, s));
 }
 
 /* Transmittance from p along unit dir over (0, dist) through the volumes
@@ -226,11 +200,12 @@ static void give_ld(rng_stream *r, const path_ld *ld, int g, int d0, int n)
     rng_give(r, u + d0, n);
 }
 
-vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background,
+vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int flags,
                 const path_ld *ld)
 {
     const wisp_scene *s = mc->scene;
     const size_t nv = mc->volume_count;
+    const int lights = !(flags & PATH_NO_LIGHTS);
     vec3 L = v3(0, 0, 0), beta = v3(1, 1, 1);
     int bounces = 0;
     /* after the last scattering the path still flies, to meet the sky, a
@@ -250,7 +225,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
         float tend = has_hit ? hit.t : INFINITY;
         /* every volume's first tentative collision; -1: none before tend */
         for (size_t v = 0; v < nv; v++)
-            if (!next_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
+            if (!march_path_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
                 sc->path_s[v] = -1.0f;
         int scattered = 0;
         for (;;) {
@@ -263,7 +238,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             const march_volume *mv = &mc->volumes[a];
             float t = sc->path_s[a], mu = sc->path_mu[a];
             vec3 p = v3_madd(o, d, t);
-            float dens = density_at(mc, sc, mv, p);
+            float dens = march_path_density(mc, sc, mv, p);
             vec3 st = v3_scale(mv->extinction, dens), ss = v3_scale(mv->scattering, dens);
             /* sources, counted at every tentative collision (the collision
              * estimator: E[sum of w eps / mu] = integral of T eps) */
@@ -293,7 +268,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
                     return L;
                 float k = (ws + wn) / (mu * wn);
                 beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
-                if (!next_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
+                if (!march_path_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
                     sc->path_s[a] = -1.0f;
                 continue;
             }
@@ -305,9 +280,10 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             int low = ld && bounces <= PATH_LD_BOUNCES;
             if (low && mc->light_count && mc->lights[0].cos_half_angle < 1.0f)
                 give_ld(r, ld, 2 * bounces - 1, 0, 2); /* the first light's disc */
-            L = v3_add(L, v3_mul(beta, direct_light(mc, sc, p, d, a, r)));
+            if (lights)
+                L = v3_add(L, v3_mul(beta, direct_light(mc, sc, p, d, a, r)));
             if (bounces >= mc->max_bounces) {
-                if (!s->sky_light && !s->solid_count && !any_disc(mc))
+                if (!(lights && (s->sky_light || any_disc(mc))) && !s->solid_count)
                     return L;
                 last = 1;
             }
@@ -327,9 +303,9 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
         if (!scattered) {
             if (has_hit)
                 return v3_add(L, v3_mul(beta, shade_solid(mc, sc, &hit, o, d, r)));
-            if ((bounces == 0 && background) || (bounces > 0 && s->sky_light))
+            if ((bounces == 0 && (flags & PATH_BACKGROUND)) || (bounces > 0 && lights && s->sky_light))
                 L = v3_add(L, v3_mul(beta, sky_radiance(&s->background, d)));
-            if (bounces > 0)
+            if (bounces > 0 && lights)
                 L = v3_add(L, v3_mul(beta, sun_discs(mc, d, pdf)));
             return L;
         }

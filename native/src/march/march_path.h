@@ -57,13 +57,51 @@ static inline uint32_t path_ld_key(const path_ld *ld, int g)
     return (uint32_t)rng_mix64(((uint64_t)ld->key << 32) ^ (uint64_t)(g + 1) * 0x9e3779b97f4a7c15ull);
 }
 
+/* Bounces before Russian roulette may end a path: the first few carry
+ * most of a cloud's light and are always followed. */
+#define PATH_RR_BOUNCES 3
+/* Null collisions one path draws at most (MARCH_MAX_STEPS, the marcher's
+ * own guard; transmittance estimates have the same cap in
+ * march_majorant_transmittance): where a majorant lies far above the
+ * density it bounds (a model's max_density of 1e6 over a box that is
+ * mostly empty) nearly every collision is null, and a free flight would
+ * draw majorant x length of them (billions).  At the cap the path ends
+ * where it is: biased, but the render ends. */
+#define PATH_MAX_NULLS MARCH_MAX_STEPS
+
+/* The next tentative collision in volume mv along o + s d, s in (s0, s1):
+ * the majorant grid lies in the volume's own frame (march_volume_ray). */
+static inline int march_path_collision(const march_volume *mv, vec3 o, vec3 d, float s0, float s1,
+                                       rng_stream *r, float *s, float *mu)
+{
+    march_volume_ray(mv, &o, &d);
+    return march_majorant_next(&mv->maj, o, d, s0, s1, r, s, mu);
+}
+
+/* Volume mv's density at the world point p. */
+static inline float march_path_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, vec3 p)
+{
+    float d;
+    march_density(mc, sc, mv, 1, &p.x, &p.y, &p.z, &d);
+    return d;
+}
+
+/* What march_path counts besides the volumes' sources (emission and the
+ * thesis's ambient) and the solids it ends at. */
+enum {
+    PATH_BACKGROUND = 1, /* the background seen without a scattering (a camera's) */
+    PATH_NO_LIGHTS = 2   /* no light sampled, no sky light, no sun disc: what
+                          * the light grid's photons (march_photon.h) leave out */
+};
+
 /* One path's radiance estimate along the camera ray (o, d), random numbers
- * from r and, when ld is not NULL, the leading ones from ld's points.
- * With background 0 the background seen without a scattering is left out
- * (the multiple-scattering grid's paths, march_msgrid.h).  Lights marked
+ * from r and, when ld is not NULL, the leading ones from ld's points; flags
+ * of PATH_*: without PATH_BACKGROUND the background seen without a
+ * scattering is left out (the multiple-scattering grid's paths,
+ * march_msgrid.h).  Lights marked
  * volumes_only (the exact integrator's sky directions) are never sampled:
  * the path meets the sky itself. */
-vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int background,
+vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int flags,
                 const path_ld *ld);
 
 #endif

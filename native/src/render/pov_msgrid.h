@@ -9,9 +9,11 @@
  * .pov then gives the volume's container a second media that emits
  * sigma_s J: its density is the volume's density df3 times the J df3 (POV-
  * Ray multiplies a media's density blocks) and its emission the
- * scattering colour times both scales.  The grid's P1 term (the light's
- * direction, march_msgrid_light) is left out: POV-Ray's emission is
- * isotropic, and the pov37 integrator leaves it out too.
+ * scattering colour times both scales.  POV-Ray's emission is isotropic,
+ * so the grid's P1 term (the light's direction, march_msgrid_light) is
+ * written for the scene's camera: each node's J is the light scattered
+ * towards the camera from there (march_msgrid.h), what the pov37
+ * integrator reads too.  Another camera would see it wrongly turned.
  *
  * J is written as one df3 when its three channels agree at every node,
  * else as three (one media per channel, emission along one channel). */

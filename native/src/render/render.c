@@ -81,7 +81,7 @@ static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_r
         camera_ray(rig, ((float)i + u) / (float)im->width - 0.5f, 0.5f - ((float)j + v) / (float)im->height,
                    &o, &d);
         rng_stream r = rng_stream_at((uint32_t)i, (uint32_t)j, (uint32_t)s, 0x9a7bu, mc->seed);
-        return march_path(mc, sc, o, d, &r, 1, &ld);
+        return march_path(mc, sc, o, d, &r, PATH_BACKGROUND, &ld);
     }
     camera_ray(rig, x, y, &o, &d);
     if (mc->integrator == WISP_INTEGRATOR_POV37)
