@@ -614,7 +614,7 @@ CYCLES_BENCH = [("sun_t3_a90", 64, 1.0), ("sun_t15_a99", 64, 1.0), ("cumulus_bac
 PATH_LADDER = [4, 6, 8, 11, 16, 23, 32, 45, 64, 91, 128, 181, 256, 362, 512, 724, 1024]
 # samples per pixel of the approximation's exact integrator: the tier's 16,
 # and 4 (the grid, not the pixel's samples, sets its error)
-APPROX_SPP = (16, 4)
+APPROX_SPP = (16, 4, 1)
 
 
 def light_cycles(args, out):
@@ -699,9 +699,19 @@ def light_cycles(args, out):
         a_s["march"] = dict(a_s.get("march", {}), integrator="exact", multiple_scattering=True)
         ap = write_scene(a_s, "cycapprox_%s.json" % name)
         af = {n: os.path.join(WORK, "cycapprox_%s_%d.pfm" % (name, n)) for n in APPROX_SPP}
-        ta = timed({n: [args.wisp, "render", ap, "--threads", "2", "--quiet", "--spp", str(n), "-o", af[n]]
-                    for n in APPROX_SPP}, runs)
+        # single scattering at the same settings: the approximation's cost
+        # against it (target <= 3x)
+        s_s = json.loads(json.dumps(scene))
+        s_s["march"] = dict(s_s.get("march", {}), integrator="exact")
+        sgp = write_scene(s_s, "cycsingle_%s.json" % name)
+        sf = os.path.join(WORK, "cycsingle_%s.pfm" % name)
+        jobs = {n: [args.wisp, "render", ap, "--threads", "2", "--quiet", "--spp", str(n), "-o", af[n]]
+                for n in APPROX_SPP}
+        jobs.update({("single", n): [args.wisp, "render", sgp, "--threads", "2", "--quiet", "--spp", str(n),
+                                     "-o", sf] for n in APPROX_SPP})
+        ta = timed(jobs, runs)
         a_t = {n: med(ta[n]["t"]) for n in APPROX_SPP}
+        a_cost = {n: a_t[n] / med(ta[("single", n)]["t"]) for n in APPROX_SPP}
         a_mae = {n: float(np.abs(read_pfm(af[n]) - ref).mean()) for n in APPROX_SPP}
         ref_t = sum(man[(name, 64)]["seconds"]) / 2 if (name, 64) in man else None
         ref_spp = man[(name, 64)]["spp"] if (name, 64) in man else None
@@ -709,7 +719,7 @@ def light_cycles(args, out):
         # Cycles' time to the approximation's error: MAE ~ 1/sqrt(spp)
         c_to_a = {n: c_t * (c_mae / a_mae[n]) ** 2 if a_mae[n] > 0 else None for n in APPROX_SPP}
         rows.append((name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
-                     c_cpu, w_cpu, c_t4, ref_now))
+                     c_cpu, w_cpu, c_t4, ref_now, a_cost))
     out.append("80x60 pixels, 2 threads each, 64 volume bounces (wisp `max_bounces` 65).  Errors are MAE "
                "against the tier's converged Cycles reference (mean of its two seeds; its own two-seed "
                "noise in the table).  Cycles' times are its render call (Blender's start, about 2 s, left "
@@ -718,17 +728,17 @@ def light_cycles(args, out):
     out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
                "Cycles / path (target 5x) | the same, CPU time | approx. (exact spp): time, MAE | converged Cycles "
                "(this run, fitted) / approx. (target 50x) | converged Cycles (manifest) / approx. | "
-               "Cycles to the approx.'s MAE / approx. |")
-    out.append("|---|---:|---|---|---:|---|---|---:|---:|---:|")
+               "Cycles to the approx.'s MAE / approx. | approx. / single scattering, wall (target <= 3x) |")
+    out.append("|---|---:|---|---|---:|---|---|---:|---:|---:|---:|")
     summ = []
     for (name, cspp, c_t, c_mae, w_spp, w_mae, w_t, a_t, a_mae, ref_t, ref_spp, c_to_a, ref_noise,
-         c_cpu, w_cpu, c_t4, ref_now) in rows:
+         c_cpu, w_cpu, c_t4, ref_now, a_cost) in rows:
         sp_ratio = c_t / w_t if w_t else None
         cpu_ratio = c_cpu / w_cpu if c_cpu and w_cpu else None
         conv = {n: ref_now / a_t[n] if ref_now else None for n in APPROX_SPP}
         conv_man = {n: ref_t / a_t[n] if ref_t else None for n in APPROX_SPP}
         to_a = {n: c_to_a[n] / a_t[n] if c_to_a[n] else None for n in APPROX_SPP}
-        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %.4f | %d, %.2f s, %.4f | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             name, ref_noise, cspp, c_t, c_mae,
             ("%d, %.2f s, %.4f" % (w_spp, w_t, w_mae)) if w_spp else "not reached by %d spp" % PATH_LADDER[-1],
             ("**%.1fx** (%s)" % (sp_ratio, "met" if sp_ratio >= 5 else "missed")) if sp_ratio else "-",
@@ -742,12 +752,15 @@ def light_cycles(args, out):
                if ref_now else ""),
             "; ".join(("%d spp: %.0fx" % (n, conv_man[n])) if conv_man[n] else "-" for n in APPROX_SPP)
             + ("; Cycles %d spp, %.0f s" % (ref_spp, ref_t) if ref_t else ""),
-            "; ".join(("%d spp: %.2fx" % (n, to_a[n])) if to_a[n] else "-" for n in APPROX_SPP)))
+            "; ".join(("%d spp: %.2fx" % (n, to_a[n])) if to_a[n] else "-" for n in APPROX_SPP),
+            "; ".join("%d spp: %.2fx (%s)" % (n, a_cost[n], "met" if a_cost[n] <= 3 else "missed")
+                      for n in APPROX_SPP)))
         summ.append({"scene": name, "path_speedup": sp_ratio, "path_speedup_cpu": cpu_ratio,
                      "approx_vs_converged": {str(n): conv[n] for n in APPROX_SPP},
                      "approx_vs_converged_manifest": {str(n): conv_man[n] for n in APPROX_SPP},
                      "approx_vs_same_mae": {str(n): to_a[n] for n in APPROX_SPP},
-                     "approx_mae": {str(n): a_mae[n] for n in APPROX_SPP}})
+                     "approx_mae": {str(n): a_mae[n] for n in APPROX_SPP},
+                     "approx_vs_single": {str(n): a_cost[n] for n in APPROX_SPP}})
     out.append("\nThe converged Cycles time of the target's column is this run's: Cycles' render time "
                "at the timed spp and at 4 times it, fitted as a + b spp and read at the reference's spp. "
                "The manifest's column divides the time the references took when they were rendered "

@@ -281,16 +281,16 @@ def cloud_mask(tmp_path, scene, name):
 def test_low_sun_lights_one_flank_and_multiple_scattering_the_rest(tmp_path):
     scene = load("cumulus_low_sun.json")
     img, m = cloud_mask(tmp_path, scene, "low")
-    assert m.sum() > 150  # measured 267 of 2304
+    assert m.sum() > 150  # measured 274 of 2304
     cols = np.where(m.any(axis=0))[0]
     mid = (cols.min() + cols.max()) // 2
     left, right = img[:, :mid][m[:, :mid]].mean(), img[:, mid:][m[:, mid:]].mean()
     # the sun is on the right: the sunlit flank outshines the shaded one
-    # (measured 2.61 against 1.35)
+    # (measured 2.91 against 1.57)
     assert right > 1.4 * left, (right, left)
     # at 90 degrees from the sun the droplets' phase sends little light
     # once: most of the cloud's light has scattered many times (single
-    # scattering alone gives 0.057 of it)
+    # scattering alone gives 0.048 of it)
     single = lum(render(tmp_path, dict(scene, march={"integrator": "exact"}), "low_single"))
     assert single[m].mean() < 0.3 * img[m].mean(), (single[m].mean(), img[m].mean())
 
@@ -303,5 +303,5 @@ def test_back_lit_cumulus_glows_towards_the_sun(tmp_path):
     top, base = img[:mid][m[:mid]].mean(), img[mid:][m[mid:]].mean()
     # the sun stands behind and above the cloud: its upper part, seen
     # nearest the sun's direction, glows by forward scattering, its base
-    # is in its own shade (measured 99 against 7)
+    # is in its own shade (measured 99.6 against 7.5)
     assert top > 3 * base, (top, base)
