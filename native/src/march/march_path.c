@@ -204,7 +204,6 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
                 const path_ld *ld)
 {
     const wisp_scene *s = mc->scene;
-    const size_t nv = mc->volume_count;
     const int lights = !(flags & PATH_NO_LIGHTS);
     vec3 L = v3(0, 0, 0), beta = v3(1, 1, 1);
     int bounces = 0;
@@ -221,61 +220,34 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             flight_group = -1;
         }
         solid_hit hit;
-        int has_hit = s->solid_count && solids_first_hit(s->solids, s->solid_count, o, d, 0.0f, INFINITY, &hit);
-        float tend = has_hit ? hit.t : INFINITY;
-        /* every volume's first tentative collision; -1: none before tend */
-        for (size_t v = 0; v < nv; v++)
-            if (!march_path_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
-                sc->path_s[v] = -1.0f;
+        int has_hit;
+        float tend = march_path_flight(mc, sc, o, d, r, &hit, &has_hit);
         int scattered = 0;
-        for (;;) {
-            int a = -1;
-            for (size_t v = 0; v < nv; v++)
-                if (sc->path_s[v] >= 0.0f && (a < 0 || sc->path_s[v] < sc->path_s[a]))
-                    a = (int)v;
-            if (a < 0)
-                break;
+        path_event e;
+        while (march_path_next_event(mc, sc, o, d, &e)) {
+            int a = e.volume;
             const march_volume *mv = &mc->volumes[a];
-            float t = sc->path_s[a], mu = sc->path_mu[a];
-            vec3 p = v3_madd(o, d, t);
-            float dens = march_path_density(mc, sc, mv, p);
-            vec3 st = v3_scale(mv->extinction, dens), ss = v3_scale(mv->scattering, dens);
+            float t = e.s, mu = e.mu, dens = e.density;
+            vec3 p = e.p;
+            vec3 ss = v3_scale(mv->scattering, dens);
             /* sources, counted at every tentative collision (the collision
              * estimator: E[sum of w eps / mu] = integral of T eps) */
             vec3 eps = mv->emitter ? emitter_radiance(mv->emitter, dens) : v3_scale(mv->emission, dens);
             vec3 src = v3_add(eps, v3_mul(ss, s->ambient));
             if (!last)
                 L = v3_add(L, v3_scale(v3_mul(beta, src), 1.0f / mu));
-            /* the event, by spectral tracking (Kutz et al. 2017, "Spectral
-             * and Decomposition Tracking for Rendering Heterogeneous
-             * Volumes"): scattering or a null collision with probabilities
-             * by the largest channel of the path weight times each
-             * coefficient, so the weights stay bounded.  Absorption is not
-             * an event that ends the path but a weight: each event's
-             * weight is its coefficient over mu and its probability, so
-             * a grey medium's path carries 1 - sigma_a / mu per collision
-             * (the albedo at a real one when mu = sigma_t), and Russian
-             * roulette ends the paths that have grown dim.  This keeps
-             * the light a path finds after an absorption would have ended
-             * it: fewer paths end with nothing */
-            vec3 sn = v3_sub(v3(mu, mu, mu), st);
-            float ws = vmax(v3_mul(beta, ss)), wn = fmaxf(0.0f, vmax(v3_mul(beta, sn)));
-            float u = rng_01(r) * (ws + wn);
-            if (!(ws + wn > 0.0f))
-                return L; /* a pure absorber at its bound: nothing goes on */
-            if (u >= ws) {
+            int ev = march_path_event(mv, &e, rng_01(r), &beta);
+            if (ev == PATH_STOP)
+                return L;
+            if (ev == PATH_NULL) {
                 if (++nulls >= PATH_MAX_NULLS)
                     return L;
-                float k = (ws + wn) / (mu * wn);
-                beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
                 if (!march_path_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
                     sc->path_s[a] = -1.0f;
                 continue;
             }
             if (last)
                 return L;
-            float k = (ws + wn) / (mu * ws);
-            beta = v3(beta.x * ss.x * k, beta.y * ss.y * k, beta.z * ss.z * k);
             bounces++;
             int low = ld && bounces <= PATH_LD_BOUNCES;
             if (low && mc->light_count && mc->lights[0].cos_half_angle < 1.0f)

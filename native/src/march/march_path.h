@@ -86,6 +86,87 @@ static inline float march_path_density(const march_ctx *mc, march_scratch *sc, c
     return d;
 }
 
+/* Starts a free flight along (o, d): returns the distance to the first
+ * solid (INFINITY: none; *hit describes it and *has_hit says whether there
+ * is one, when they are not NULL) and draws every volume's first tentative
+ * collision before it into sc->path_s and sc->path_mu (path_s -1: none). */
+static inline float march_path_flight(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r,
+                                      solid_hit *hit, int *has_hit)
+{
+    const wisp_scene *s = mc->scene;
+    solid_hit own;
+    hit = hit ? hit : &own;
+    int any = s->solid_count && solids_first_hit(s->solids, s->solid_count, o, d, 0.0f, INFINITY, hit);
+    if (has_hit)
+        *has_hit = any;
+    float tend = any ? hit->t : INFINITY;
+    for (size_t v = 0; v < mc->volume_count; v++)
+        if (!march_path_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
+            sc->path_s[v] = -1.0f;
+    return tend;
+}
+
+/* The next tentative collision of a flight from o along d. */
+typedef struct path_event {
+    int volume;     /* whose collision it is */
+    float s, mu;    /* its distance along the flight and its majorant */
+    vec3 p;         /* its point */
+    float density;  /* the volume's density there */
+} path_event;
+
+/* Takes the pending tentative collision that comes first (sc->path_s,
+ * march_path_flight) into *e and reads its density; 0 when none is left. */
+static inline int march_path_next_event(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, path_event *e)
+{
+    int a = -1;
+    for (size_t v = 0; v < mc->volume_count; v++)
+        if (sc->path_s[v] >= 0.0f && (a < 0 || sc->path_s[v] < sc->path_s[a]))
+            a = (int)v;
+    if (a < 0)
+        return 0;
+    e->volume = a;
+    e->s = sc->path_s[a];
+    e->mu = sc->path_mu[a];
+    e->p = v3_madd(o, d, e->s);
+    e->density = march_path_density(mc, sc, &mc->volumes[a], e->p);
+    return 1;
+}
+
+/* A tentative collision's outcome (march_path_event). */
+enum { PATH_NULL = 0, PATH_SCATTER = 1, PATH_STOP = 2 };
+
+/* The event at collision e of volume mv for a path of weight *beta, u
+ * uniform in [0, 1), by spectral tracking (Kutz et al. 2017, "Spectral and
+ * Decomposition Tracking for Rendering Heterogeneous Volumes"): a
+ * scattering or a null collision with probabilities by the largest
+ * channel of the path weight times each coefficient, so the weights stay
+ * bounded.  Absorption is not an event that ends the path but a weight:
+ * each event's weight is its coefficient over mu and its probability, so
+ * a grey medium's path carries 1 - sigma_a / mu per collision (the albedo
+ * at a real one when mu = sigma_t), and Russian roulette ends the paths
+ * that have grown dim.  This keeps the light a path finds after an
+ * absorption would have ended it: fewer paths end with nothing.  Returns
+ * PATH_NULL or PATH_SCATTER with *beta weighted, or PATH_STOP: a pure
+ * absorber at its bound, where nothing goes on. */
+static inline int march_path_event(const march_volume *mv, const path_event *e, float u, vec3 *beta)
+{
+    vec3 st = v3_scale(mv->extinction, e->density), ss = v3_scale(mv->scattering, e->density);
+    float mu = e->mu;
+    vec3 sn = v3_sub(v3(mu, mu, mu), st), bs = v3_mul(*beta, ss), bn = v3_mul(*beta, sn);
+    float ws = fmaxf(bs.x, fmaxf(bs.y, bs.z)), wn = fmaxf(0.0f, fmaxf(bn.x, fmaxf(bn.y, bn.z)));
+    u *= ws + wn;
+    if (!(ws + wn > 0.0f))
+        return PATH_STOP;
+    if (u >= ws) {
+        float k = (ws + wn) / (mu * wn);
+        *beta = v3(beta->x * sn.x * k, beta->y * sn.y * k, beta->z * sn.z * k);
+        return PATH_NULL;
+    }
+    float k = (ws + wn) / (mu * ws);
+    *beta = v3(beta->x * ss.x * k, beta->y * ss.y * k, beta->z * ss.z * k);
+    return PATH_SCATTER;
+}
+
 /* What march_path counts besides the volumes' sources (emission and the
  * thesis's ambient) and the solids it ends at. */
 enum {

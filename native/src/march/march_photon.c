@@ -132,7 +132,6 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
                         rng_stream *r, march_photon_track_fn track, void *user)
 {
     const wisp_scene *s = mc->scene;
-    const size_t nv = mc->volume_count;
     if (!(pl->power > 0.0f))
         return;
     /* the emitter, by its share of the power */
@@ -184,39 +183,22 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
     int bounces = 0;
     size_t nulls = 0;
     for (;;) {
-        solid_hit hit;
-        int has_hit = s->solid_count && solids_first_hit(s->solids, s->solid_count, o, t, 0.0f, INFINITY, &hit);
-        float tend = has_hit ? hit.t : INFINITY;
-        for (size_t v = 0; v < nv; v++)
-            if (!march_path_collision(&mc->volumes[v], o, t, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
-                sc->path_s[v] = -1.0f;
+        /* a solid absorbs the photon: its flight just ends there */
+        float tend = march_path_flight(mc, sc, o, t, r, NULL, NULL);
         int scattered = 0;
-        for (;;) {
-            int a = -1;
-            for (size_t v = 0; v < nv; v++)
-                if (sc->path_s[v] >= 0.0f && (a < 0 || sc->path_s[v] < sc->path_s[a]))
-                    a = (int)v;
-            if (a < 0)
-                break;
-            const march_volume *mv = &mc->volumes[a];
-            float sa = sc->path_s[a], mu = sc->path_mu[a];
-            vec3 p = v3_madd(o, t, sa);
-            float dens = march_path_density(mc, sc, mv, p);
-            if (bounces > 0 && dens > 0.0f)
-                track(user, a, p, t, dens, v3_scale(v3_mul(w0, beta), 1.0f / mu));
-            vec3 st = v3_scale(mv->extinction, dens), ss = v3_scale(mv->scattering, dens);
-            /* the event by spectral tracking, as march_path.c draws it */
-            vec3 sn = v3_sub(v3(mu, mu, mu), st);
-            float ws = vmax(v3_mul(beta, ss)), wn = fmaxf(0.0f, vmax(v3_mul(beta, sn)));
-            if (!(ws + wn > 0.0f))
+        path_event e;
+        while (march_path_next_event(mc, sc, o, t, &e)) {
+            const march_volume *mv = &mc->volumes[e.volume];
+            if (bounces > 0 && e.density > 0.0f)
+                track(user, e.volume, e.p, t, e.density, v3_scale(v3_mul(w0, beta), 1.0f / e.mu));
+            int ev = march_path_event(mv, &e, rng_01(r), &beta);
+            if (ev == PATH_STOP)
                 return;
-            if (rng_01(r) * (ws + wn) >= ws) {
+            if (ev == PATH_NULL) {
                 if (++nulls >= PATH_MAX_NULLS)
                     return;
-                float k = (ws + wn) / (mu * wn);
-                beta = v3(beta.x * sn.x * k, beta.y * sn.y * k, beta.z * sn.z * k);
-                if (!march_path_collision(mv, o, t, sa, tend, r, &sc->path_s[a], &sc->path_mu[a]))
-                    sc->path_s[a] = -1.0f;
+                if (!march_path_collision(mv, o, t, e.s, tend, r, &sc->path_s[e.volume], &sc->path_mu[e.volume]))
+                    sc->path_s[e.volume] = -1.0f;
                 continue;
             }
             if (bounces >= mc->max_bounces)
@@ -226,17 +208,15 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
                  * around it at cone / (n prob d^2) per unit area */
                 vec3 to, I;
                 float dist;
-                march_light_geometry(L, p, &to, &dist, &I);
+                march_light_geometry(L, e.p, &to, &dist, &I);
                 w0 = v3_scale(I, 4.0f * PHOTON_PI * cone * dist * dist * share);
                 if (!(vmax(w0) > 0.0f) || !isfinite(vmax(w0)))
                     return;
             }
-            float k = (ws + wn) / (mu * ws);
-            beta = v3(beta.x * ss.x * k, beta.y * ss.y * k, beta.z * ss.z * k);
             bounces++;
             vec3 nt = phase_sample(&mv->phase, t, r);
             beta = v3_scale(beta, mv->phase.mean);
-            o = p;
+            o = e.p;
             t = nt;
             scattered = 1;
             break;
