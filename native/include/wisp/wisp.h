@@ -928,7 +928,10 @@ typedef struct wisp_march_desc {
     int multiple_scattering_res; /* exact: the multiple-scattering grid's nodes along the
                                   * longest side, 2..128; 0 off (default); -1 on at the
                                   * default resolution (the key's `true`, 40) */
-    int multiple_scattering_paths; /* paths per node, 1..65536 (default 20) */
+    int multiple_scattering_paths; /* light paths per node, 1..65536 (default 20): the
+                                    * grid traces nodes x paths / 8 photons from the
+                                    * lights, and paths camera paths per node for
+                                    * emission, ambient and solids */
     double noise_target;        /* relative standard error a pixel stops at, [0, 1); 0
                                  * takes every sample (default) */
     double step;                /* view step, metres, > 0; 0 is "auto" (default) */

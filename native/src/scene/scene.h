@@ -147,7 +147,7 @@ typedef struct march_settings {
     unsigned seed;              /* path: picks the random streams (two seeds measure noise) */
     int ms_res;                 /* exact: multiple-scattering light grid (march_msgrid.h),
                                  * nodes along the longest side; 0: single scattering */
-    int ms_paths;               /* exact: paths per grid node */
+    int ms_paths;               /* exact: light paths per grid node (march_msgrid.h) */
     float noise_target;         /* relative standard error at which a pixel stops taking
                                  * samples (render.c), in [0, 1); 0: every pixel takes spp */
     float step;                 /* view step, metres; 0 = auto from the bounds */
