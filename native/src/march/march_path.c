@@ -27,7 +27,6 @@ wisp_status march_path_prepare(march_ctx *mc)
     return WISP_STATUS_OK;
 }
 
-
 /* A density read on a shadow ray (march_majorant_transmittance). */
 typedef struct shadow_read {
     const march_ctx *mc;

@@ -65,10 +65,11 @@ int march_photon_lights_init(march_photon_lights *pl, const march_ctx *mc)
     pl->radius = fmaxf(0.5f * v3_len(v3_sub(u.max, u.min)), 1e-6f);
     if (!isfinite(pl->radius) || !isfinite(pl->centre.x + pl->centre.y + pl->centre.z))
         return 1;
-    /* each light's power towards the sphere, 4 pi I times its disc's area
-     * (a point light's at the sphere's centre); the sky's, 4 pi B times
-     * the disc over the sphere, B the mean radiance over a Fibonacci
-     * sphere of directions */
+    /* estimates of each emitter's power towards the volumes, for drawing
+     * photons among them: a light's 4 pi I (a point light's at the
+     * sphere's centre) times the bounding sphere's disc; the sky's 4 pi B
+     * times the disc, B the mean radiance over a Fibonacci sphere of
+     * directions */
     float disc = PHOTON_PI * pl->radius * pl->radius, sum = 0.0f;
     for (size_t l = 0; l < mc->light_count; l++) {
         const march_light *L = &mc->lights[l];
@@ -172,7 +173,7 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
         float area;
         o = box_origin(pl, t, r, &area);
         w0 = v3_scale(w0, area);
-        /* a solid between the light and the disc casts its shadow too */
+        /* a solid between the light and the photon's start casts its shadow too */
         if (s->solid_count && solids_occlude(s->solids, s->solid_count, o, from, 0.0f, INFINITY))
             return;
         if (!(vmax(w0) > 0.0f))

@@ -2,20 +2,20 @@
  *
  * The adjoint of the path integrator (march_path.h), for the multiple-
  * scattering light grid (march_msgrid.h): a photon leaves a light (a
- * directional light over a disc covering the scattering volumes, drawn
- * over the sun's cone when it has an angular diameter; a point light
- * towards the volumes' bounding sphere; or, with sky_light, the background
- * from a uniformly drawn direction), flies by delta tracking, scatters by
- * each volume's phase with spectral tracking's weights, ends at a solid,
- * by Russian roulette, or at its max_bounces + 1-th real collision, as a
- * camera path does.  Every stretch it flies after its first scattering is
- * handed to a callback with the photon's power there: the power times the
- * track length, summed over a region and divided by its volume, is the
+ * directional light from a uniform point of the scattering volumes' box
+ * as the light sees it, its direction drawn over the sun's cone when it
+ * has an angular diameter; a point light towards the volumes' bounding
+ * sphere; or, with sky_light, the background from a uniformly drawn
+ * direction), flies by delta tracking, scatters by each volume's phase
+ * with spectral tracking's weights, ends at a solid, by Russian roulette,
+ * or at its max_bounces + 1-th real collision, as a camera path does.
+ * Every tentative collision after its first scattering is handed to a
+ * callback (march_photon_track_fn), from which the grid estimates the
  * fluence of the light that has scattered at least once, (4 pi) J of
  * march_msgrid.h, which a camera path from each grid node estimated
  * before.  One photon's track crosses many nodes: in a thick cloud a
- * photon scatters hundreds of times, and each stretch informs the nodes
- * along it, where a node's own path informed one node.
+ * photon scatters hundreds of times, and each collision informs the nodes
+ * around it, where a node's own path informed one node.
  *
  * Units are the path integrator's: a light of colour I is an irradiance
  * 4 pi I (the phase functions carry no 1 / (4 pi)), a background of
