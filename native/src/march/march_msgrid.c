@@ -60,7 +60,10 @@ static int msgrid_shape(march_volume *mv, int res)
     float longest = fmaxf(size.x, fmaxf(size.y, size.z)), sz[3] = {size.x, size.y, size.z};
     float inv[3];
     for (int a = 0; a < 3; a++) {
-        int n = longest > 0.0f ? (int)ceilf((float)res * sz[a] / longest) : 2;
+        /* a side of inf (bounds near FLT_MAX, scaled) gives inf / inf: NaN,
+         * which no int holds; such an axis gets 2 nodes (and is flat) */
+        float f = (float)res * sz[a] / longest;
+        int n = f >= 0.0f && f <= (float)res ? (int)ceilf(f) : 2;
         g->n[a] = n < 2 ? 2 : n;
         inv[a] = sz[a] > 0.0f ? (float)(g->n[a] - 1) / sz[a] : 0.0f;
     }

@@ -157,8 +157,10 @@ wisp_status shadow_tables_build(shadow_tables *st, const march_ctx *mc, int res,
         float longest = fmaxf(size.x, fmaxf(size.y, size.z));
         shadow_table *t = &st->t[k];
         for (int a = 0; a < 3; a++) {
-            float side = v3_get(size, a);
-            size_t cells = (size_t)ceilf((float)res * side / longest);
+            /* a side of inf (bounds near FLT_MAX, scaled) gives inf / inf:
+             * NaN, which no integer holds; such an axis gets one cell */
+            float f = (float)res * v3_get(size, a) / longest;
+            size_t cells = f >= 0.0f && f <= (float)res ? (size_t)ceilf(f) : 1;
             t->n[a] = (cells < 1 ? 1 : cells) + 1;
         }
         t->min = mv->box.min;
