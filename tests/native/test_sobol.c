@@ -121,7 +121,7 @@ int main(void)
     for (int g = 0; g < 2; g++) {
         memset(box, 0, sizeof box);
         for (int k = 0; k < K; k++) {
-            path_ld ld = {(uint32_t)(k & 63), (uint32_t)rng_mix64((uint64_t)k + 99u)};
+            path_ld ld = {(uint32_t)(k & 63), (uint32_t)rng_mix64((uint64_t)k + 99u), -1, {0}};
             uint32_t a = sobol_owen(ld.index, 0, path_ld_key(&ld, g));
             uint32_t b = sobol_owen(ld.index, 0, path_ld_key(&ld, g + 1));
             box[(a >> 28) * 16 + (b >> 28)]++;

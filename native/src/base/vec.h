@@ -31,6 +31,11 @@ static inline vec3 v3_max(vec3 a, vec3 b) { return v3(fmaxf(a.x, b.x), fmaxf(a.y
  * compares because without -ffinite-math-only GCC calls libm for fminf and
  * fmaxf, a function call per coordinate in the marcher's hottest loops. */
 static inline float clampf(float x, float lo, float hi) { return x > lo ? (x < hi ? x : hi) : lo; }
+/* fmaxf(a, b) for every input (a NaN loses to a number) but the sign of a
+ * zero result, by compares, for the same reason. */
+static inline float maxf(float a, float b) { return a > b || b != b ? a : b; }
+/* The largest coordinate: fmaxf(v.x, fmaxf(v.y, v.z)). */
+static inline float v3_max_coord(vec3 v) { return maxf(v.x, maxf(v.y, v.z)); }
 /* The cell of grid coordinate f among n >= 1 cells: floor(f) clamped to
  * [0, n - 1], clamped in float before the conversion, so that a point far
  * outside the grid (or a NaN, which scenes of extreme values reach) cannot

@@ -151,13 +151,31 @@ typedef struct cell_walk {
  * ray misses it. */
 static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, cell_walk *w)
 {
-    float a, b;
-    if (!aabb_intersect(m->box, o, d, s0, s1, &a, &b) || !(b > a))
+    /* the box's slabs (aabb_intersect's arithmetic), each axis's 1 / d
+     * kept for the walk */
+    float oo[3] = {o.x, o.y, o.z}, dd[3] = {d.x, d.y, d.z};
+    float lo[3] = {m->box.min.x, m->box.min.y, m->box.min.z}, hi[3] = {m->box.max.x, m->box.max.y, m->box.max.z};
+    float id[3], a = s0, b = s1;
+    for (int ax = 0; ax < 3; ax++) {
+        if (dd[ax] == 0.0f) {
+            if (oo[ax] < lo[ax] || oo[ax] > hi[ax])
+                return 0;
+            id[ax] = 0.0f;
+            continue;
+        }
+        id[ax] = 1.0f / dd[ax];
+        float ta = (lo[ax] - oo[ax]) * id[ax], tb = (hi[ax] - oo[ax]) * id[ax];
+        if (ta > tb) { float t = ta; ta = tb; tb = t; }
+        if (ta > a) a = ta;
+        if (tb < b) b = tb;
+        if (a > b)
+            return 0;
+    }
+    if (!(b > a))
         return 0;
     /* the cell of the entry point (its middle with the next boundary would
      * do as well: any point strictly inside the first cell) */
-    float pa[3] = {o.x + d.x * a, o.y + d.y * a, o.z + d.z * a};
-    float dd[3] = {d.x, d.y, d.z}, lo[3] = {m->box.min.x, m->box.min.y, m->box.min.z};
+    float pa[3] = {oo[0] + dd[0] * a, oo[1] + dd[1] * a, oo[2] + dd[2] * a};
     float inv[3] = {m->inv_cell.x, m->inv_cell.y, m->inv_cell.z};
     float h[3] = {m->cell_size.x, m->cell_size.y, m->cell_size.z};
     for (int ax = 0; ax < 3; ax++) {
@@ -168,10 +186,9 @@ static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s
             i--;
         w->idx[ax] = i;
         if (dd[ax] != 0.0f && inv[ax] > 0.0f) {
-            float id = 1.0f / dd[ax];
             w->step[ax] = dd[ax] > 0.0f ? 1 : -1;
-            w->next[ax] = a + (lo[ax] + (float)(dd[ax] > 0.0f ? i + 1 : i) * h[ax] - pa[ax]) * id;
-            w->delta[ax] = h[ax] * fabsf(id);
+            w->next[ax] = a + (lo[ax] + (float)(dd[ax] > 0.0f ? i + 1 : i) * h[ax] - pa[ax]) * id[ax];
+            w->delta[ax] = h[ax] * fabsf(id[ax]);
         } else {
             w->step[ax] = 0;
             w->next[ax] = INFINITY;
@@ -230,15 +247,23 @@ int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float
     return 0;
 }
 
-static float vmax3(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
+/* P exp(-sigma D), one exponential for a grey sigma. */
+static vec3 attenuate(vec3 P, vec3 sigma, float D)
+{
+    if (sigma.x == sigma.y && sigma.y == sigma.z) {
+        float e = expf(-sigma.x * D);
+        return v3(P.x * e, P.y * e, P.z * e);
+    }
+    return v3(P.x * expf(-sigma.x * D), P.y * expf(-sigma.y * D), P.z * expf(-sigma.z * D));
+}
 
 /* Russian roulette on the transmittance exp(-sigma D) P once its largest
  * channel is below MARCH_RR_TRANSMITTANCE: 0 when it ends the estimate,
  * else 1 with P divided by the survival probability. */
 static int roulette(vec3 *P, vec3 sigma, float D, rng_stream *r)
 {
-    vec3 T = v3(P->x * expf(-sigma.x * D), P->y * expf(-sigma.y * D), P->z * expf(-sigma.z * D));
-    if (!(vmax3(T) < MARCH_RR_TRANSMITTANCE))
+    vec3 T = attenuate(*P, sigma, D);
+    if (!(v3_max_coord(T) < MARCH_RR_TRANSMITTANCE))
         return 1;
     if (rng_01(r) < MARCH_RR_KILL)
         return 0;
@@ -251,7 +276,7 @@ static int roulette(vec3 *P, vec3 sigma, float D, rng_stream *r)
  * exp(-max sigma D) max P. */
 static float roulette_depth(vec3 P, float smax)
 {
-    float p = vmax3(P);
+    float p = v3_max_coord(P);
     return p > MARCH_RR_TRANSMITTANCE && smax > 0.0f ? logf(p / MARCH_RR_TRANSMITTANCE) / smax : 0.0f;
 }
 
@@ -262,7 +287,7 @@ int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float 
     if (!walk_start(m, o, d, s0, s1, &w))
         return 1;
     vec3 P = *T;
-    float D = 0.0f, smax = vmax3(sigma), trig = roulette_depth(P, smax);
+    float D = 0.0f, smax = v3_max_coord(sigma), trig = roulette_depth(P, smax);
     float tau = -logf(1.0f - rng_01(r)), t0, t1;
     size_t c, left = MARCH_MAX_STEPS;
     while (walk_cell(m, &w, &t0, &t1, &c)) {
@@ -275,14 +300,14 @@ int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float 
                  * draw billions, nearly all null; at the cap the estimate
                  * ends where it is (biased, but the render ends) */
                 if (left-- == 0) {
-                    *T = v3(P.x * expf(-sigma.x * D), P.y * expf(-sigma.y * D), P.z * expf(-sigma.z * D));
+                    *T = attenuate(P, sigma, D);
                     return 1;
                 }
                 t += tau / mr;
                 float st = density(user, t) - fl;
-                P = v3(P.x * fmaxf(0.0f, 1.0f - sigma.x * st / mr), P.y * fmaxf(0.0f, 1.0f - sigma.y * st / mr),
-                       P.z * fmaxf(0.0f, 1.0f - sigma.z * st / mr));
-                if (!(vmax3(P) > 0.0f) || !roulette(&P, sigma, D + fl * (t - t0), r)) {
+                P = v3(P.x * maxf(0.0f, 1.0f - sigma.x * st / mr), P.y * maxf(0.0f, 1.0f - sigma.y * st / mr),
+                       P.z * maxf(0.0f, 1.0f - sigma.z * st / mr));
+                if (!(v3_max_coord(P) > 0.0f) || !roulette(&P, sigma, D + fl * (t - t0), r)) {
                     *T = v3(0, 0, 0);
                     return 0;
                 }
@@ -302,6 +327,6 @@ int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float 
                 trig = D; /* a chromatic estimate near the threshold: looked at again at each cell */
         }
     }
-    *T = v3(P.x * expf(-sigma.x * D), P.y * expf(-sigma.y * D), P.z * expf(-sigma.z * D));
+    *T = attenuate(P, sigma, D);
     return 1;
 }

@@ -11,13 +11,11 @@
 
 #define PATH_PI 3.14159265f
 
-static float vmax(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
-
 wisp_status march_path_prepare(march_ctx *mc)
 {
     for (size_t v = 0; v < mc->volume_count; v++) {
         march_volume *mv = &mc->volumes[v];
-        float scale = vmax(mv->extinction);
+        float scale = v3_max_coord(mv->extinction);
         /* a volume that only emits still needs collisions to count its light */
         if (!(scale > 0.0f))
             scale = 1.0f;
@@ -142,7 +140,7 @@ static vec3 direct_light(const march_ctx *mc, march_scratch *sc, vec3 p, vec3 d,
         float dist;
         vec3 I;
         vec3 to_light = light_sample(&mc->lights[l], p, r, &dist, &I);
-        if (!(vmax(I) > 0.0f) || mc->lights[l].volumes_only)
+        if (!(v3_max_coord(I) > 0.0f) || mc->lights[l].volumes_only)
             continue;
         if (mc->shadows) {
             sc->count.shadow_rays++;
@@ -192,15 +190,13 @@ static vec3 shade_solid(const march_ctx *mc, march_scratch *sc, const solid_hit 
 }
 
 /* Gives r the coordinates dims [d0, d0 + n) of ld's group g. */
-static void give_ld(rng_stream *r, const path_ld *ld, int g, int d0, int n)
+static void give_ld(rng_stream *r, path_ld *ld, int g, int d0, int n)
 {
-    uint32_t u[SOBOL_DIMS];
-    sobol_owen4(ld->index, path_ld_key(ld, g), d0 + n, u);
-    rng_give(r, u + d0, n);
+    rng_give(r, path_ld_group(ld, g) + d0, n);
 }
 
 vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int flags,
-                const path_ld *ld)
+                path_ld *ld)
 {
     const wisp_scene *s = mc->scene;
     const int lights = !(flags & PATH_NO_LIGHTS);
@@ -281,7 +277,7 @@ vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stre
             return L;
         }
         if (bounces >= PATH_RR_BOUNCES) {
-            float q = fminf(1.0f, vmax(beta));
+            float q = fminf(1.0f, v3_max_coord(beta));
             if (rng_01(r) >= q)
                 return L;
             beta = v3_scale(beta, 1.0f / q);

@@ -46,16 +46,28 @@ wisp_status march_path_prepare(march_ctx *mc);
 typedef struct path_ld {
     uint32_t index;
     uint32_t key;
+    int group;      /* the group whose four coordinates u holds; -1: none */
+    uint32_t u[4];
 } path_ld;
-
-/* Scatterings whose samples are low-discrepancy; later ones are random. */
-#define PATH_LD_BOUNCES 4
 
 /* The key of group g of a pixel's point sets. */
 static inline uint32_t path_ld_key(const path_ld *ld, int g)
 {
     return (uint32_t)rng_mix64(((uint64_t)ld->key << 32) ^ (uint64_t)(g + 1) * 0x9e3779b97f4a7c15ull);
 }
+
+/* Group g's coordinates of ld's point, computed once per group. */
+static inline const uint32_t *path_ld_group(path_ld *ld, int g)
+{
+    if (ld->group != g) {
+        sobol_owen4(ld->index, path_ld_key(ld, g), 4, ld->u);
+        ld->group = g;
+    }
+    return ld->u;
+}
+
+/* Scatterings whose samples are low-discrepancy; later ones are random. */
+#define PATH_LD_BOUNCES 4
 
 /* Bounces before Russian roulette may end a path: the first few carry
  * most of a cloud's light and are always followed. */
@@ -153,7 +165,7 @@ static inline int march_path_event(const march_volume *mv, const path_event *e, 
     vec3 st = v3_scale(mv->extinction, e->density), ss = v3_scale(mv->scattering, e->density);
     float mu = e->mu;
     vec3 sn = v3_sub(v3(mu, mu, mu), st), bs = v3_mul(*beta, ss), bn = v3_mul(*beta, sn);
-    float ws = fmaxf(bs.x, fmaxf(bs.y, bs.z)), wn = fmaxf(0.0f, fmaxf(bn.x, fmaxf(bn.y, bn.z)));
+    float ws = v3_max_coord(bs), wn = maxf(0.0f, v3_max_coord(bn));
     u *= ws + wn;
     if (!(ws + wn > 0.0f))
         return PATH_STOP;
@@ -183,6 +195,6 @@ enum {
  * volumes_only (the exact integrator's sky directions) are never sampled:
  * the path meets the sky itself. */
 vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int flags,
-                const path_ld *ld);
+                path_ld *ld);
 
 #endif

@@ -73,10 +73,11 @@ static vec3 render_sample(const march_ctx *mc, march_scratch *sc, const camera_r
 {
     vec3 o, d;
     if (mc->integrator == WISP_INTEGRATOR_PATH) {
-        path_ld ld = {(uint32_t)s, (uint32_t)rng_mix64(((uint64_t)(uint32_t)i << 32 | (uint32_t)j) ^
-                                                       ((uint64_t)mc->seed << 17) ^ 0x51ed270b7a3c4f1dull)};
-        uint32_t uv[2];
-        sobol_owen4(ld.index, path_ld_key(&ld, 0), 2, uv);
+        path_ld ld = {(uint32_t)s,
+                      (uint32_t)rng_mix64(((uint64_t)(uint32_t)i << 32 | (uint32_t)j) ^
+                                          ((uint64_t)mc->seed << 17) ^ 0x51ed270b7a3c4f1dull),
+                      -1, {0}};
+        const uint32_t *uv = path_ld_group(&ld, 0);
         float u = (float)(uv[0] >> 8) * 0x1p-24f, v = (float)(uv[1] >> 8) * 0x1p-24f;
         camera_ray(rig, ((float)i + u) / (float)im->width - 0.5f, 0.5f - ((float)j + v) / (float)im->height,
                    &o, &d);
