@@ -609,9 +609,13 @@ def sec_light(args, out):
 # samples per pixel of Cycles' timed renders and the volume step rate the
 # tier's references use (make_references.py).
 CYCLES_BENCH = [("sun_t3_a90", 64, 1.0), ("sun_t15_a99", 64, 1.0), ("cumulus_back", 32, 0.25)]
-# samples per pixel tried, steps of about sqrt(2): the first that reaches
-# Cycles' error is at most 1.41x the samples that would just do
-PATH_LADDER = [4, 6, 8, 11, 16, 23, 32, 45, 64, 91, 128, 181, 256, 362, 512, 724, 1024]
+# samples per pixel tried, steps of about 2^(1/4): the first that reaches
+# Cycles' error is at most 1.19x the samples that would just do
+PATH_LADDER = [4, 5, 6, 7, 8, 10, 11, 13, 16, 19, 23, 27, 32, 38, 45, 54, 64, 76, 91, 108, 128, 152, 181,
+               215, 256, 304, 362, 431, 512, 609, 724, 861, 1024]
+# seeds whose mean error must reach Cycles' (one seed's error moves by a
+# few per cent: with a fine ladder it could stop on a lucky seed)
+PATH_SEEDS = (1, 2)
 # samples per pixel of the approximation's exact integrator: the tier's 16,
 # and 4 (the grid, not the pixel's samples, sets its error)
 APPROX_SPP = (16, 4, 1)
@@ -624,8 +628,9 @@ def light_cycles(args, out):
     - path: Cycles renders `runs` seeds at a fixed spp (one Blender session;
       Cycles' own render time, Blender's start left out); its median MAE is
       the error to reach; wisp path renders the smallest spp of PATH_LADDER
-      whose MAE (seed 1) is at most that, then `runs` times for its wall
-      time (the whole process: start, parse, majorants);
+      whose mean MAE over PATH_SEEDS is at most that, then `runs` times
+      (seed 1) for its wall time (the whole process: start, parse,
+      majorants);
     - the approximation (exact + multiple_scattering, the tier's settings):
       its MAE and wall time, against Cycles' time for the converged
       reference's spp in this run (Cycles rendered again at 4 times the
@@ -676,14 +681,20 @@ def light_cycles(args, out):
         c_slope = (c_t4 - c_t) / (3 * cspp)
         c_fixed = c_t - c_slope * cspp
         # wisp path: the smallest ladder spp that reaches Cycles' error
-        ps = json.loads(json.dumps(scene))
-        ps["march"] = {"integrator": "path", "max_bounces": 65, "seed": 1}
-        pp = write_scene(ps, "cycpath_%s.json" % name)
+        pps = {}
+        for sd in PATH_SEEDS:
+            ps = json.loads(json.dumps(scene))
+            ps["march"] = {"integrator": "path", "max_bounces": 65, "seed": sd}
+            pps[sd] = write_scene(ps, "cycpath_%s%s.json" % (name, "" if sd == 1 else "_seed%d" % sd))
+        pp = pps[PATH_SEEDS[0]]
         pf = os.path.join(WORK, "cycpath_%s.pfm" % name)
         w_spp, w_mae = None, None
         for n in PATH_LADDER:
-            run([args.wisp, "render", pp, "--threads", "2", "--quiet", "--spp", str(n), "-o", pf])
-            e = float(np.abs(read_pfm(pf) - ref).mean())
+            es = []
+            for sd in PATH_SEEDS:
+                run([args.wisp, "render", pps[sd], "--threads", "2", "--quiet", "--spp", str(n), "-o", pf])
+                es.append(float(np.abs(read_pfm(pf) - ref).mean()))
+            e = float(np.mean(es))
             if e <= c_mae:
                 w_spp, w_mae = n, e
                 break
@@ -725,7 +736,7 @@ def light_cycles(args, out):
                "noise in the table).  Cycles' times are its render call (Blender's start, about 2 s, left "
                "out); wisp's are the whole `wisp render` process.  Medians of %d runs (Cycles: %d seeds "
                "in one session).\n" % (runs, runs))
-    out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE, time, MAE | "
+    out.append("| scene | ref. noise | Cycles: spp, time, MAE | wisp path: spp to that MAE (mean of 2 seeds), time, MAE | "
                "Cycles / path (target 5x) | the same, CPU time | approx. (exact spp): time, MAE | converged Cycles "
                "(this run, fitted) / approx. (target 50x) | converged Cycles (manifest) / approx. | "
                "Cycles to the approx.'s MAE / approx. | approx. / single scattering, wall (target <= 3x) |")

@@ -247,9 +247,10 @@ int march_scratch_init(march_scratch *sc, const march_ctx *mc)
     sc->to_light = malloc(nl * 2 * sizeof(vec3));
     sc->pov_c = malloc(np * 6 * sizeof(double));
     sc->path_s = malloc(nv * 2 * sizeof(float));
+    sc->path_walk = malloc(nv * sizeof(march_walk));
     if (!sc->x || !sc->dens || !sc->sdens || !sc->dact || !sc->t0 || !sc->breaks || !sc->active ||
         !sc->st0 || !sc->sbreaks || !sc->sactive || !sc->need || !sc->od || !sc->light_in ||
-        !sc->to_light || !sc->pov_c || !sc->path_s) {
+        !sc->to_light || !sc->pov_c || !sc->path_s || !sc->path_walk) {
         march_scratch_release(sc);
         return 0;
     }
@@ -284,6 +285,7 @@ void march_scratch_release(march_scratch *sc)
     free(sc->to_light);
     free(sc->pov_c);
     free(sc->path_s);
+    free(sc->path_walk);
     memset(sc, 0, sizeof *sc);
 }
 

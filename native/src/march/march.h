@@ -152,6 +152,7 @@ typedef struct march_scratch {
     vec3 *to_light, *light_at; /* light_count: for shading a solid */
     double *pov_c, *pov_o; /* pov37: C and O (3 each) at an interval's n + 1 base points */
     float *path_s, *path_mu; /* path: volume_count pending tentative collisions, their majorants */
+    march_walk *path_walk;   /* path: each volume's walk of its majorant cells along the flight */
     march_counters count;
     /* scratch sits in an array, one per thread: this keeps a thread's
      * counters, written as it marches, off the cache line that holds the

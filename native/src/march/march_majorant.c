@@ -139,70 +139,76 @@ void march_majorant_release(march_majorant *m)
     m->cell = m->floor = NULL;
 }
 
-/* A walk along the cells a ray crosses (Amanatides and Woo 1987). */
-typedef struct cell_walk {
-    int idx[3], step[3];
-    float next[3], delta[3];
-    float t, b;
-    int guard;
-} cell_walk;
+
+/* One axis of the slab test (aabb_intersect's arithmetic, in its order),
+ * keeping 1 / d for the walk: 0 when the ray misses. */
+static inline int slab(float o, float d, float lo, float hi, float *a, float *b, float *id)
+{
+    if (d == 0.0f) {
+        *id = 0.0f;
+        return !(o < lo || o > hi);
+    }
+    float inv = 1.0f / d;
+    *id = inv;
+    float ta = (lo - o) * inv, tb = (hi - o) * inv;
+    if (ta > tb) {
+        float t = ta;
+        ta = tb;
+        tb = t;
+    }
+    if (ta > *a)
+        *a = ta;
+    if (tb < *b)
+        *b = tb;
+    return !(*a > *b);
+}
+
+/* One axis of a walk's start: the cell of entry point coordinate pa and
+ * the distance to its next boundary. */
+static inline void axis_start(march_walk *w, int ax, float pa, float d, float lo, float inv, float h, int n,
+                              float a, float id)
+{
+    float u = (pa - lo) * inv;
+    int i = cell_index(u, n); /* u >= 0 but for rounding, which the clamp takes */
+    /* a ray entering on a face belongs to the cell it goes into */
+    if (d < 0.0f && u == (float)i && i > 0)
+        i--;
+    w->idx[ax] = i;
+    if (d != 0.0f && inv > 0.0f) {
+        w->step[ax] = d > 0.0f ? 1 : -1;
+        w->next[ax] = a + (lo + (float)(d > 0.0f ? i + 1 : i) * h - pa) * id;
+        w->delta[ax] = h * fabsf(id);
+    } else {
+        w->step[ax] = 0;
+        w->next[ax] = INFINITY;
+        w->delta[ax] = INFINITY;
+    }
+}
 
 /* Starts the walk of o + s d over (s0, s1) clipped to the box; 0 when the
- * ray misses it. */
-static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, cell_walk *w)
+ * ray misses it.  Written per axis on scalars: this runs at every free
+ * flight and shadow ray of the path integrator. */
+static int walk_start(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, march_walk *w)
 {
-    /* the box's slabs (aabb_intersect's arithmetic), each axis's 1 / d
-     * kept for the walk */
-    float oo[3] = {o.x, o.y, o.z}, dd[3] = {d.x, d.y, d.z};
-    float lo[3] = {m->box.min.x, m->box.min.y, m->box.min.z}, hi[3] = {m->box.max.x, m->box.max.y, m->box.max.z};
-    float id[3], a = s0, b = s1;
-    for (int ax = 0; ax < 3; ax++) {
-        if (dd[ax] == 0.0f) {
-            if (oo[ax] < lo[ax] || oo[ax] > hi[ax])
-                return 0;
-            id[ax] = 0.0f;
-            continue;
-        }
-        id[ax] = 1.0f / dd[ax];
-        float ta = (lo[ax] - oo[ax]) * id[ax], tb = (hi[ax] - oo[ax]) * id[ax];
-        if (ta > tb) { float t = ta; ta = tb; tb = t; }
-        if (ta > a) a = ta;
-        if (tb < b) b = tb;
-        if (a > b)
-            return 0;
-    }
-    if (!(b > a))
+    float a = s0, b = s1, ix, iy, iz;
+    if (!slab(o.x, d.x, m->box.min.x, m->box.max.x, &a, &b, &ix) ||
+        !slab(o.y, d.y, m->box.min.y, m->box.max.y, &a, &b, &iy) ||
+        !slab(o.z, d.z, m->box.min.z, m->box.max.z, &a, &b, &iz) || !(b > a))
         return 0;
     /* the cell of the entry point (its middle with the next boundary would
      * do as well: any point strictly inside the first cell) */
-    float pa[3] = {oo[0] + dd[0] * a, oo[1] + dd[1] * a, oo[2] + dd[2] * a};
-    float inv[3] = {m->inv_cell.x, m->inv_cell.y, m->inv_cell.z};
-    float h[3] = {m->cell_size.x, m->cell_size.y, m->cell_size.z};
-    for (int ax = 0; ax < 3; ax++) {
-        float u = (pa[ax] - lo[ax]) * inv[ax];
-        int i = cell_index(u, m->n[ax]); /* u >= 0 but for rounding, which the clamp takes */
-        /* a ray entering on a face belongs to the cell it goes into */
-        if (dd[ax] < 0.0f && u == (float)i && i > 0)
-            i--;
-        w->idx[ax] = i;
-        if (dd[ax] != 0.0f && inv[ax] > 0.0f) {
-            w->step[ax] = dd[ax] > 0.0f ? 1 : -1;
-            w->next[ax] = a + (lo[ax] + (float)(dd[ax] > 0.0f ? i + 1 : i) * h[ax] - pa[ax]) * id[ax];
-            w->delta[ax] = h[ax] * fabsf(id[ax]);
-        } else {
-            w->step[ax] = 0;
-            w->next[ax] = INFINITY;
-            w->delta[ax] = INFINITY;
-        }
-    }
+    axis_start(w, 0, o.x + d.x * a, d.x, m->box.min.x, m->inv_cell.x, m->cell_size.x, m->n[0], a, ix);
+    axis_start(w, 1, o.y + d.y * a, d.y, m->box.min.y, m->inv_cell.y, m->cell_size.y, m->n[1], a, iy);
+    axis_start(w, 2, o.z + d.z * a, d.z, m->box.min.z, m->inv_cell.z, m->cell_size.z, m->n[2], a, iz);
     w->t = a;
     w->b = b;
     w->guard = m->n[0] + m->n[1] + m->n[2] + 3;
+    w->pending = 0;
     return 1;
 }
 
 /* The next cell's span (t0, t1) and index; 0 when the walk is over. */
-static int walk_cell(const march_majorant *m, cell_walk *w, float *t0, float *t1, size_t *cell)
+static int walk_cell(const march_majorant *m, march_walk *w, float *t0, float *t1, size_t *cell)
 {
     if (!(w->t < w->b) || w->guard-- <= 0)
         return 0;
@@ -223,22 +229,36 @@ static int walk_cell(const march_majorant *m, cell_walk *w, float *t0, float *t1
     return 1;
 }
 
-int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
-                        float *s, float *mu)
+int march_majorant_walk(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, march_walk *w)
 {
-    cell_walk w;
-    if (!walk_start(m, o, d, s0, s1, &w))
-        return 0;
-    float tau = -logf(1.0f - rng_01(r)); /* optical depth to the collision */
+    return walk_start(m, o, d, s0, s1, w);
+}
+
+int march_majorant_step(const march_majorant *m, march_walk *w, float tau, float *s, float *mu)
+{
+    if (w->pending) {
+        /* the rest of the cell of the last collision */
+        w->pending = 0;
+        float need = tau / w->cell_mu;
+        if (w->pos + need < w->cell_end) {
+            *s = w->pos = w->pos + need;
+            *mu = w->cell_mu;
+            w->pending = 1;
+            return 1;
+        }
+        tau -= w->cell_mu * (w->cell_end - w->pos);
+    }
     float t0, t1;
     size_t c;
-    while (walk_cell(m, &w, &t0, &t1, &c)) {
+    while (walk_cell(m, w, &t0, &t1, &c)) {
         float m_c = m->scale * m->cell[c];
         if (m_c > 0.0f) {
             float need = tau / m_c;
             if (t0 + need < t1) {
-                *s = t0 + need;
-                *mu = m_c;
+                *s = w->pos = t0 + need;
+                *mu = w->cell_mu = m_c;
+                w->cell_end = t1;
+                w->pending = 1;
                 return 1;
             }
             tau -= m_c * (t1 - t0);
@@ -262,6 +282,12 @@ static vec3 attenuate(vec3 P, vec3 sigma, float D)
  * else 1 with P divided by the survival probability. */
 static int roulette(vec3 *P, vec3 sigma, float D, rng_stream *r)
 {
+    /* exp(-x) >= 1 - x: where that bound is clearly above the threshold
+     * (the margin covers rounding), so is the transmittance, and no
+     * exponential is needed to say so */
+    float lb = v3_max_coord(v3(P->x * (1.0f - sigma.x * D), P->y * (1.0f - sigma.y * D), P->z * (1.0f - sigma.z * D)));
+    if (lb > MARCH_RR_TRANSMITTANCE * 1.001f)
+        return 1;
     vec3 T = attenuate(*P, sigma, D);
     if (!(v3_max_coord(T) < MARCH_RR_TRANSMITTANCE))
         return 1;
@@ -283,13 +309,15 @@ static float roulette_depth(vec3 P, float smax)
 int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, vec3 sigma,
                                  rng_stream *r, march_density_at density, void *user, vec3 *T)
 {
-    cell_walk w;
+    march_walk w;
     if (!walk_start(m, o, d, s0, s1, &w))
         return 1;
     vec3 P = *T;
     float D = 0.0f, smax = v3_max_coord(sigma), trig = roulette_depth(P, smax);
     float tau = -logf(1.0f - rng_01(r)), t0, t1;
     size_t c, left = MARCH_MAX_STEPS;
+    int moved = 0; /* whether a collision has changed P since trig */
+    const int grey = sigma.x == sigma.y && sigma.y == sigma.z;
     while (walk_cell(m, &w, &t0, &t1, &c)) {
         float fl = m->floor[c], mr = m->scale * (m->cell[c] - fl);
         if (mr > 0.0f) {
@@ -305,18 +333,25 @@ int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float 
                 }
                 t += tau / mr;
                 float st = density(user, t) - fl;
-                P = v3(P.x * maxf(0.0f, 1.0f - sigma.x * st / mr), P.y * maxf(0.0f, 1.0f - sigma.y * st / mr),
-                       P.z * maxf(0.0f, 1.0f - sigma.z * st / mr));
+                if (grey) {
+                    float f = maxf(0.0f, 1.0f - sigma.x * st / mr);
+                    P = v3(P.x * f, P.y * f, P.z * f);
+                } else
+                    P = v3(P.x * maxf(0.0f, 1.0f - sigma.x * st / mr), P.y * maxf(0.0f, 1.0f - sigma.y * st / mr),
+                           P.z * maxf(0.0f, 1.0f - sigma.z * st / mr));
                 if (!(v3_max_coord(P) > 0.0f) || !roulette(&P, sigma, D + fl * (t - t0), r)) {
                     *T = v3(0, 0, 0);
                     return 0;
                 }
-                trig = roulette_depth(P, smax);
+                moved = 1;
                 tau = -logf(1.0f - rng_01(r));
             }
             tau -= mr * (t1 - t);
         }
         D += fl * (t1 - t0);
+        if (moved) /* the threshold's depth for P as the cell's collisions left it */
+            trig = roulette_depth(P, smax);
+        moved = 0;
         if (D >= trig) {
             if (!roulette(&P, sigma, D, r)) {
                 *T = v3(0, 0, 0);

@@ -47,14 +47,31 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                          float scale, float t);
 void march_majorant_release(march_majorant *m);
 
-/* The next tentative collision on the ray o + s d for s in
- * (s0, s1): walks the cells, drawing one exponential optical depth from r.
- * Returns 1 with *s and the cell's majorant *mu (> 0), or 0 when the ray
- * leaves [s0, s1] or the box first.  s is the world distance when the
- * world direction has length 1, whatever |d| (a ray in a volume's own
- * frame, march_volume_ray, keeps the world parameter). */
-int march_majorant_next(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, rng_stream *r,
-                        float *s, float *mu);
+/* A walk along the cells a ray crosses (Amanatides and Woo 1987), kept
+ * between the tentative collisions of one free flight, so that each next
+ * one goes on from the cell of the last instead of walking the ray's start
+ * again. */
+typedef struct march_walk {
+    int idx[3], step[3];
+    float next[3], delta[3]; /* distances to each axis's next cell boundary; per cell */
+    float t, b;              /* where the walk of whole cells stands, and its end */
+    int guard;
+    int pending;             /* 1: the last collision's cell is not yet walked out */
+    float pos, cell_end, cell_mu; /* the last collision, its cell's end and majorant */
+} march_walk;
+
+/* Starts w along o + s d over (s0, s1); 0 when the ray misses the grid's
+ * box or the interval is empty.  s is the world distance when the world
+ * direction has length 1, whatever |d| (a ray in a volume's own frame,
+ * march_volume_ray, keeps the world parameter). */
+int march_majorant_walk(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, march_walk *w);
+
+/* The tentative collision at majorant optical depth tau beyond where w
+ * stands (its start, then each collision it returned): 1 with its distance
+ * *s and the cell's majorant *mu (> 0), 0 when the walk ends first.  With
+ * tau exponential (-log(1 - u)), delta tracking's next collision: the
+ * exponential has no memory, so the walk goes on from the last. */
+int march_majorant_step(const march_majorant *m, march_walk *w, float tau, float *s, float *mu);
 
 /* Russian roulette of a transmittance estimate: once its largest channel
  * is below MARCH_RR_TRANSMITTANCE it survives with probability

@@ -195,92 +195,162 @@ static void give_ld(rng_stream *r, path_ld *ld, int g, int d0, int n)
     rng_give(r, path_ld_group(ld, g) + d0, n);
 }
 
-vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r, int flags,
+/* A path between events: at a scattering in volume `volume` whose new
+ * direction is still to draw (volume >= 0), or about to fly from o along d. */
+typedef struct path_state {
+    vec3 o, d, beta;
+    int volume;
+    int bounces;
+    /* after the last scattering the path still flies, to meet the sky, a
+     * sun's disc or a solid unscattered: a real collision then ends it, and
+     * the volumes' sources along the way (light scattered once more) are
+     * not counted */
+    int last;
+    float pdf;        /* the phase's density of the direction d was drawn with */
+    size_t nulls;
+    int flight_group; /* the group of the next free flight's samples; -1: random */
+} path_state;
+
+/* What a path leaving along st->d after st->bounces scatterings sees,
+ * per unit weight: the background (seen by a camera, or as the sky light)
+ * and the suns' discs. */
+static vec3 escape_light(const march_ctx *mc, const path_state *st, int flags)
+{
+    const wisp_scene *s = mc->scene;
+    const int lights = !(flags & PATH_NO_LIGHTS);
+    vec3 e = v3(0, 0, 0);
+    if ((st->bounces == 0 && (flags & PATH_BACKGROUND)) || (st->bounces > 0 && lights && s->sky_light))
+        e = sky_radiance(&s->background, st->d);
+    if (st->bounces > 0 && lights)
+        e = v3_add(e, sun_discs(mc, st->d, st->pdf));
+    return e;
+}
+
+/* Whether camera paths force their collisions (forced_flight). */
+static int forced_flights(const march_ctx *mc)
+{
+    if (mc->volume_count != 1 || mc->scene->solid_count)
+        return 0;
+    const march_majorant *m = &mc->volumes[0].maj;
+    return m->cell && m->n[0] == 1 && m->n[1] == 1 && m->n[2] == 1 && m->cell[0] > 0.0f;
+}
+
+/* A camera path's free flight, forced to collide (the forced collisions
+ * of neutron transport; Lux and Koblinger 1991, "Monte Carlo Particle
+ * Transport Methods"), where that is cheap and exact: in the
+ * one volume of a scene without solids whose majorant is one cell (a
+ * uniform density), the chance p = 1 - exp(-mu l) of a tentative collision
+ * on the chord l is known.  The escape's light (the sky light, a sun's
+ * disc) is counted now with weight 1 - p, and the collision is drawn from
+ * the exponential cut to the chord with weight p: no path ends by leaving a
+ * small or thin volume, so each carries on collecting light at lower
+ * weight, and Russian roulette ends the dim ones.  The first collision
+ * goes to sc->path_s as march_path_flight's would.  Returns 0 when the
+ * chord is empty (the escape then took the whole weight). */
+static int forced_flight(const march_ctx *mc, march_scratch *sc, path_state *st, rng_stream *r, int flags,
+                         vec3 *L)
+{
+    const march_volume *mv = &mc->volumes[0];
+    const march_majorant *m = &mv->maj;
+    march_walk *w = &sc->path_walk[0];
+    vec3 o = st->o, d = st->d;
+    march_volume_ray(mv, &o, &d);
+    int in = march_majorant_walk(m, o, d, 0.0f, INFINITY, w);
+    /* the chord's majorant optical depth (one cell) and 1 - exp(-tau),
+     * its first terms where the difference would lose its digits */
+    float tau = in ? m->scale * m->cell[0] * (w->b - w->t) : 0.0f;
+    float p = tau < 1e-3f ? tau * (1.0f - 0.5f * tau) : 1.0f - expf(-tau);
+    *L = v3_add(*L, v3_mul(st->beta, v3_scale(escape_light(mc, st, flags), 1.0f - p)));
+    if (!(p > 0.0f))
+        return 0;
+    /* the optical depth to the collision, exponential cut to (0, tau):
+     * -log(1 - u p) */
+    float x = rng_01(r) * p;
+    if (!march_majorant_step(m, w, x < 1e-3f ? x * (1.0f + 0.5f * x) : -logf(1.0f - x), &sc->path_s[0],
+                             &sc->path_mu[0]))
+        return 0;
+    st->beta = v3_scale(st->beta, p);
+    return 1;
+}
+
+vec3 march_path(const march_ctx *mc, march_scratch *sc, vec3 o0, vec3 d0, rng_stream *r, int flags,
                 path_ld *ld)
 {
     const wisp_scene *s = mc->scene;
     const int lights = !(flags & PATH_NO_LIGHTS);
-    vec3 L = v3(0, 0, 0), beta = v3(1, 1, 1);
-    int bounces = 0;
-    /* after the last scattering the path still flies, to meet the sky, a
-     * sun's disc or a solid unscattered: a real collision then ends it, and the volumes'
-     * sources along the way (light scattered once more) are not counted */
-    int last = 0;
-    float pdf = 0.0f; /* the phase's density of the direction d was drawn with */
-    size_t nulls = 0;
-    int flight_group = ld ? 0 : -1; /* the group of the next free flight's samples */
+    const int force = ld && forced_flights(mc);
+    path_state st = {o0, d0, v3(1, 1, 1), -1, 0, 0, 0.0f, 0, ld ? 0 : -1};
+    vec3 L = v3(0, 0, 0);
     for (;;) {
-        if (flight_group >= 0) {
-            give_ld(r, ld, flight_group, 2, 2);
-            flight_group = -1;
+        if (st.volume >= 0) {
+            const march_volume *mv = &mc->volumes[st.volume];
+            if (ld && st.bounces <= PATH_LD_BOUNCES) {
+                give_ld(r, ld, 2 * st.bounces, 0, 2);
+                st.flight_group = 2 * st.bounces;
+            }
+            vec3 nd = phase_sample(&mv->phase, st.d, r);
+            st.pdf = phase_pdf(&mv->phase, v3_dot(nd, st.d));
+            /* k / (4 pi pdf): 1 for the normalised phases */
+            st.beta = v3_scale(st.beta, mv->phase.mean);
+            st.d = nd;
+            st.volume = -1;
+            if (!march_path_roulette(&st.beta, r))
+                return L;
         }
+        if (st.flight_group >= 0) {
+            give_ld(r, ld, st.flight_group, 2, 2);
+            st.flight_group = -1;
+        }
+        vec3 o = st.o, d = st.d;
         solid_hit hit;
-        int has_hit;
-        float tend = march_path_flight(mc, sc, o, d, r, &hit, &has_hit);
-        int scattered = 0;
+        int has_hit = 0;
+        if (force && !st.last) {
+            if (!forced_flight(mc, sc, &st, r, flags, &L))
+                return L;
+        } else
+            march_path_flight(mc, sc, o, d, r, &hit, &has_hit);
         path_event e;
         while (march_path_next_event(mc, sc, o, d, &e)) {
             int a = e.volume;
             const march_volume *mv = &mc->volumes[a];
-            float t = e.s, mu = e.mu, dens = e.density;
             vec3 p = e.p;
-            vec3 ss = v3_scale(mv->scattering, dens);
+            vec3 ss = v3_scale(mv->scattering, e.density);
             /* sources, counted at every tentative collision (the collision
              * estimator: E[sum of w eps / mu] = integral of T eps) */
-            vec3 eps = mv->emitter ? emitter_radiance(mv->emitter, dens) : v3_scale(mv->emission, dens);
+            vec3 eps = mv->emitter ? emitter_radiance(mv->emitter, e.density) : v3_scale(mv->emission, e.density);
             vec3 src = v3_add(eps, v3_mul(ss, s->ambient));
-            if (!last)
-                L = v3_add(L, v3_scale(v3_mul(beta, src), 1.0f / mu));
-            int ev = march_path_event(mv, &e, rng_01(r), &beta);
+            if (!st.last)
+                L = v3_add(L, v3_scale(v3_mul(st.beta, src), 1.0f / e.mu));
+            int ev = march_path_event(mv, &e, rng_01(r), &st.beta);
             if (ev == PATH_STOP)
                 return L;
             if (ev == PATH_NULL) {
-                if (++nulls >= PATH_MAX_NULLS)
+                if (++st.nulls >= PATH_MAX_NULLS)
                     return L;
-                if (!march_path_collision(mv, o, d, t, tend, r, &sc->path_s[a], &sc->path_mu[a]))
+                if (!march_path_collision_next(mv, &sc->path_walk[a], r, &sc->path_s[a], &sc->path_mu[a]))
                     sc->path_s[a] = -1.0f;
                 continue;
             }
-            if (last)
+            if (st.last)
                 return L;
-            bounces++;
-            int low = ld && bounces <= PATH_LD_BOUNCES;
-            if (low && mc->light_count && mc->lights[0].cos_half_angle < 1.0f)
-                give_ld(r, ld, 2 * bounces - 1, 0, 2); /* the first light's disc */
+            st.bounces++;
+            if (ld && st.bounces <= PATH_LD_BOUNCES && mc->light_count && mc->lights[0].cos_half_angle < 1.0f)
+                give_ld(r, ld, 2 * st.bounces - 1, 0, 2); /* the first light's disc */
             if (lights)
-                L = v3_add(L, v3_mul(beta, direct_light(mc, sc, p, d, a, r)));
-            if (bounces >= mc->max_bounces) {
+                L = v3_add(L, v3_mul(st.beta, direct_light(mc, sc, p, d, a, r)));
+            if (st.bounces >= mc->max_bounces) {
                 if (!(lights && (s->sky_light || any_disc(mc))) && !s->solid_count)
                     return L;
-                last = 1;
+                st.last = 1;
             }
-            if (low) {
-                give_ld(r, ld, 2 * bounces, 0, 2);
-                flight_group = 2 * bounces;
-            }
-            vec3 nd = phase_sample(&mv->phase, d, r);
-            pdf = phase_pdf(&mv->phase, v3_dot(nd, d));
-            /* k / (4 pi pdf): 1 for the normalised phases */
-            beta = v3_scale(beta, mv->phase.mean);
-            o = p;
-            d = nd;
-            scattered = 1;
+            st.o = p;
+            st.volume = a;
             break;
         }
-        if (!scattered) {
+        if (st.volume < 0) {
             if (has_hit)
-                return v3_add(L, v3_mul(beta, shade_solid(mc, sc, &hit, o, d, r)));
-            if ((bounces == 0 && (flags & PATH_BACKGROUND)) || (bounces > 0 && lights && s->sky_light))
-                L = v3_add(L, v3_mul(beta, sky_radiance(&s->background, d)));
-            if (bounces > 0 && lights)
-                L = v3_add(L, v3_mul(beta, sun_discs(mc, d, pdf)));
-            return L;
-        }
-        if (bounces >= PATH_RR_BOUNCES) {
-            float q = fminf(1.0f, v3_max_coord(beta));
-            if (rng_01(r) >= q)
-                return L;
-            beta = v3_scale(beta, 1.0f / q);
+                return v3_add(L, v3_mul(st.beta, shade_solid(mc, sc, &hit, o, d, r)));
+            return v3_add(L, v3_mul(st.beta, escape_light(mc, &st, flags)));
         }
     }
 }

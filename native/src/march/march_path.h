@@ -10,10 +10,14 @@
  * scattering every light is sampled (next-event estimation: solids occlude, volumes
  * attenuate by ratio tracking), and a new direction is drawn from the
  * volume's phase function (phase.h).  Paths end after max_bounces real
- * scatterings, by Russian roulette, at a solid (shaded with its finish
- * and the lights, transmittance by ratio tracking) or at the background,
- * which lights the volumes only when the scene's sky_light is on (Blender's
- * world); the camera always sees it.
+ * scatterings, by Russian roulette once their weight is low
+ * (march_path_roulette), at a solid (shaded with its finish and the
+ * lights, transmittance by ratio tracking) or at the background, which
+ * lights the volumes only when the scene's sky_light is on (Blender's
+ * world); the camera always sees it.  In a scene of one uniform volume and
+ * no solids a camera path never leaves: each flight is forced to collide
+ * inside, the light it would have met outside counted with the chance of
+ * leaving (march_path.c, forced_flight).
  *
  * Units are the other integrators': phase functions without 1/(4 pi), so
  * a light of colour I gives sigma_s k I at a single scattering, and a
@@ -69,9 +73,29 @@ static inline const uint32_t *path_ld_group(path_ld *ld, int g)
 /* Scatterings whose samples are low-discrepancy; later ones are random. */
 #define PATH_LD_BOUNCES 4
 
-/* Bounces before Russian roulette may end a path: the first few carry
- * most of a cloud's light and are always followed. */
+/* Bounces before Russian roulette may end a photon (march_photon.c): the
+ * first few carry most of a cloud's light and are always followed. */
 #define PATH_RR_BOUNCES 3
+
+/* Russian roulette on a camera path's weight beta after each scattering: a
+ * path whose weight's largest channel is below PATH_RR_WEIGHT goes on with
+ * probability weight / PATH_RR_WEIGHT and is raised to that weight, so dim
+ * paths end and bright ones are always followed.  Returns 0 when the path
+ * ends. */
+#ifndef PATH_RR_WEIGHT
+#define PATH_RR_WEIGHT 0.25f
+#endif
+static inline int march_path_roulette(vec3 *beta, rng_stream *r)
+{
+    float m = v3_max_coord(*beta);
+    if (!(m < PATH_RR_WEIGHT))
+        return 1;
+    float q = m / PATH_RR_WEIGHT;
+    if (rng_01(r) >= q)
+        return 0;
+    *beta = v3_scale(*beta, 1.0f / q);
+    return 1;
+}
 /* Null collisions one path draws at most (MARCH_MAX_STEPS, the marcher's
  * own guard; transmittance estimates have the same cap in
  * march_majorant_transmittance): where a majorant lies far above the
@@ -81,18 +105,35 @@ static inline const uint32_t *path_ld_group(path_ld *ld, int g)
  * where it is: biased, but the render ends. */
 #define PATH_MAX_NULLS MARCH_MAX_STEPS
 
-/* The next tentative collision in volume mv along o + s d, s in (s0, s1):
- * the majorant grid lies in the volume's own frame (march_volume_ray). */
-static inline int march_path_collision(const march_volume *mv, vec3 o, vec3 d, float s0, float s1,
-                                       rng_stream *r, float *s, float *mu)
+/* The first tentative collision in volume mv along o + s d, s in (0, s1),
+ * starting walk w (the majorant grid lies in the volume's own frame,
+ * march_volume_ray). */
+static inline int march_path_collision(const march_volume *mv, vec3 o, vec3 d, float s1, rng_stream *r,
+                                       march_walk *w, float *s, float *mu)
 {
     march_volume_ray(mv, &o, &d);
-    return march_majorant_next(&mv->maj, o, d, s0, s1, r, s, mu);
+    return march_majorant_walk(&mv->maj, o, d, 0.0f, s1, w) &&
+           march_majorant_step(&mv->maj, w, -logf(1.0f - rng_01(r)), s, mu);
+}
+
+/* The tentative collision after the last one of walk w. */
+static inline int march_path_collision_next(const march_volume *mv, march_walk *w, rng_stream *r, float *s,
+                                            float *mu)
+{
+    return march_majorant_step(&mv->maj, w, -logf(1.0f - rng_01(r)), s, mu);
 }
 
 /* Volume mv's density at the world point p. */
 static inline float march_path_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, vec3 p)
 {
+    if (!mv->xf && mv->cache.node) {
+        /* march_density's read of a cached volume, for one point: clamped
+         * into the box, then the cache's trilinear blend */
+        const aabb b = mv->local;
+        sc->count.density_samples++;
+        return march_cache_sample(&mv->cache, clampf(p.x, b.min.x, b.max.x), clampf(p.y, b.min.y, b.max.y),
+                                  clampf(p.z, b.min.z, b.max.z));
+    }
     float d;
     march_density(mc, sc, mv, 1, &p.x, &p.y, &p.z, &d);
     return d;
@@ -101,7 +142,9 @@ static inline float march_path_density(const march_ctx *mc, march_scratch *sc, c
 /* Starts a free flight along (o, d): returns the distance to the first
  * solid (INFINITY: none; *hit describes it and *has_hit says whether there
  * is one, when they are not NULL) and draws every volume's first tentative
- * collision before it into sc->path_s and sc->path_mu (path_s -1: none). */
+ * collision before it into sc->path_s and sc->path_mu (path_s -1: none),
+ * each volume's walk to the solid in sc->path_walk for the next ones
+ * (march_path_collision_next). */
 static inline float march_path_flight(const march_ctx *mc, march_scratch *sc, vec3 o, vec3 d, rng_stream *r,
                                       solid_hit *hit, int *has_hit)
 {
@@ -113,7 +156,7 @@ static inline float march_path_flight(const march_ctx *mc, march_scratch *sc, ve
         *has_hit = any;
     float tend = any ? hit->t : INFINITY;
     for (size_t v = 0; v < mc->volume_count; v++)
-        if (!march_path_collision(&mc->volumes[v], o, d, 0.0f, tend, r, &sc->path_s[v], &sc->path_mu[v]))
+        if (!march_path_collision(&mc->volumes[v], o, d, tend, r, &sc->path_walk[v], &sc->path_s[v], &sc->path_mu[v]))
             sc->path_s[v] = -1.0f;
     return tend;
 }

@@ -185,7 +185,7 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
     size_t nulls = 0;
     for (;;) {
         /* a solid absorbs the photon: its flight just ends there */
-        float tend = march_path_flight(mc, sc, o, t, r, NULL, NULL);
+        march_path_flight(mc, sc, o, t, r, NULL, NULL);
         int scattered = 0;
         path_event e;
         while (march_path_next_event(mc, sc, o, t, &e)) {
@@ -198,7 +198,8 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
             if (ev == PATH_NULL) {
                 if (++nulls >= PATH_MAX_NULLS)
                     return;
-                if (!march_path_collision(mv, o, t, e.s, tend, r, &sc->path_s[e.volume], &sc->path_mu[e.volume]))
+                if (!march_path_collision_next(mv, &sc->path_walk[e.volume], r, &sc->path_s[e.volume],
+                                               &sc->path_mu[e.volume]))
                     sc->path_s[e.volume] = -1.0f;
                 continue;
             }
