@@ -109,7 +109,11 @@ int main(void)
     }
 
     /* Beer-Lambert: an orthographic view through 2 m of absorber with
-     * sigma = 0.6: T = exp(-1.2); each sample escapes with probability T */
+     * sigma = 0.6, T = exp(-1.2).  As one uniform box the camera's flight
+     * is forced (march_path.c): the escape's weight is T itself, to float
+     * rounding.  Split into two boxes of 1 m (no forcing), each sample
+     * escapes by delta tracking with probability T: within 4 binomial
+     * standard errors. */
     {
         const char *beer =
             "{\"camera\": {\"type\": \"orthographic\", \"position\": [0, -5, 0], \"look_at\": [0, 0, 0], \"width\": 1},"
@@ -117,11 +121,26 @@ int main(void)
             " \"volumes\": [{\"model\": \"uniform\", \"bounds\": {\"min\": [-2, -1, -2], \"max\": [2, 1, 2]},"
             "   \"params\": {\"density\": 0.6}, \"optics\": {\"absorption\": 1, \"scattering\": 0}}],"
             " \"march\": {\"integrator\": \"path\"}}";
+        const char *beer2 =
+            "{\"camera\": {\"type\": \"orthographic\", \"position\": [0, -5, 0], \"look_at\": [0, 0, 0], \"width\": 1},"
+            " \"image\": {\"width\": 4, \"height\": 4}, \"background\": [1, 1, 1], \"ambient\": 0, \"lights\": [],"
+            " \"volumes\": [{\"model\": \"uniform\", \"bounds\": {\"min\": [-2, -1, -2], \"max\": [2, 0, 2]},"
+            "   \"params\": {\"density\": 0.6}, \"optics\": {\"absorption\": 1, \"scattering\": 0}},"
+            "  {\"model\": \"uniform\", \"bounds\": {\"min\": [-2, 0, -2], \"max\": [2, 1, 2]},"
+            "   \"params\": {\"density\": 0.6}, \"optics\": {\"absorption\": 1, \"scattering\": 0}}],"
+            " \"march\": {\"integrator\": \"path\"}}";
         enum { SPP = 4096 };
-        wisp_image *im = render_spp(ctx, beer, WISP_INTEGRATOR_PATH, SPP);
-        double T = exp(-1.2), m = im ? ru_mean(im) : 0;
+        double T = exp(-1.2);
+        wisp_image *im = render_spp(ctx, beer, WISP_INTEGRATOR_PATH, 16);
+        double m = im ? ru_mean(im) : 0;
+        printf("Beer-Lambert, one box (forced): mean %.7f, exp(-1.2) %.7f\n", m, T);
+        CHECK(fabs(m - T) < 1e-6);
+        wisp_image_destroy(im);
+        im = render_spp(ctx, beer2, WISP_INTEGRATOR_PATH, SPP);
+        m = im ? ru_mean(im) : 0;
         double se = sqrt(T * (1 - T) / ((double)(SPP / spp_div()) * 16.0));
-        printf("Beer-Lambert: mean %.5f, exp(-1.2) %.5f, %.2f standard errors\n", m, T, fabs(m - T) / se);
+        printf("Beer-Lambert, two boxes (delta tracking): mean %.5f, exp(-1.2) %.5f, %.2f standard errors\n", m, T,
+               fabs(m - T) / se);
         CHECK(fabs(m - T) < 4 * se);
         wisp_image_destroy(im);
     }

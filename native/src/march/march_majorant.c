@@ -75,6 +75,7 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
     /* each cell grown by 1% of a cell: a point is assigned to a cell by a
      * float floor that may disagree with the cell's float bounds */
     vec3 margin = v3_scale(h, 0.01f);
+    int meet = 1; /* every cell's bounds are one and the same density */
     for (int k = 0; k < m->n[2]; k++)
         for (int j = 0; j < m->n[1]; j++)
             for (int i = 0; i < m->n[0]; i++) {
@@ -110,6 +111,7 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                 }
                 /* march_density clamps what it reads to [0, 1e20] */
                 bound = bound > 0.0f ? (bound < 1e20f ? bound : 1e20f) : 0.0f;
+                meet = meet && low == bound;
                 /* a hair under the bound, so that the residual's rate
                  * stays above 0 where rounding in a trilinear read could
                  * dip below the smallest node */
@@ -129,6 +131,9 @@ int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_ca
                          size.z > 0.0f ? 1.0f / size.z : 0.0f);
         m->cell_size = size;
     }
+    /* the model's own bounds meet in every cell: its density is known
+     * wherever a read, clamped into the box, can fall */
+    m->exact = same && meet && !(c && c->node) ? m->cell[0] : 0.0f;
     return 1;
 }
 
@@ -312,6 +317,12 @@ int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float 
     march_walk w;
     if (!walk_start(m, o, d, s0, s1, &w))
         return 1;
+    if (m->exact > 0.0f) {
+        /* the density is known everywhere (a uniform box): the exact
+         * transmittance, nothing to track */
+        *T = attenuate(*T, sigma, m->exact * (w.b - w.t));
+        return v3_max_coord(*T) > 0.0f;
+    }
     vec3 P = *T;
     float D = 0.0f, smax = v3_max_coord(sigma), trig = roulette_depth(P, smax);
     float tau = -logf(1.0f - rng_01(r)), t0, t1;

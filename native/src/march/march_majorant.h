@@ -37,6 +37,8 @@ typedef struct march_majorant {
     vec3 inv_cell;  /* cells per metre per axis */
     vec3 cell_size; /* metres per cell per axis */
     float scale;    /* sigma_t's largest channel per unit density (> 0) */
+    float exact;    /* > 0: the density at every point of the box (a uniform
+                     * model's bounds meet in every cell); 0: not known */
 } march_majorant;
 
 /* Builds the grid of volume v over box at time t, from cache c when it has
@@ -93,9 +95,9 @@ typedef float (*march_density_at)(void *user, float s);
  * control whose optical depth is summed exactly, and the residual above
  * it, tracked by collisions against the rate scale * (bound - floor):
  *   T = exp(-sigma * floor depth) * prod (1 - sigma (density - floor) / mu).
- * In a cell whose density is known exactly (a uniform volume) the residual's
- * rate is nearly 0 and the transmittance is exact without collisions; with
- * a floor of 0 it is ratio tracking.  Roulette as above, on the running
+ * Where the grid knows the density everywhere (exact > 0: a uniform box)
+ * the transmittance is exp(-sigma density length), exact, with no
+ * collisions; with a floor of 0 it is ratio tracking.  Roulette as above, on the running
  * estimate.  Returns 0 (and *T = 0) when the estimate ended at 0. */
 int march_majorant_transmittance(const march_majorant *m, vec3 o, vec3 d, float s0, float s1, vec3 sigma,
                                  rng_stream *r, march_density_at density, void *user, vec3 *T);

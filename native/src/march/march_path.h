@@ -126,6 +126,11 @@ static inline int march_path_collision_next(const march_volume *mv, march_walk *
 /* Volume mv's density at the world point p. */
 static inline float march_path_density(const march_ctx *mc, march_scratch *sc, const march_volume *mv, vec3 p)
 {
+    if (!mv->xf && mv->maj.exact > 0.0f) {
+        /* a density the majorant grid knows everywhere (a uniform box) */
+        sc->count.density_samples++;
+        return mv->maj.exact;
+    }
     if (!mv->xf && mv->cache.node) {
         /* march_density's read of a cached volume, for one point: clamped
          * into the box, then the cache's trilinear blend */
