@@ -617,8 +617,9 @@ PATH_LADDER = [4, 5, 6, 7, 8, 10, 11, 13, 16, 19, 23, 27, 32, 38, 45, 54, 64, 76
 # few per cent: with a fine ladder it could stop on a lucky seed)
 PATH_SEEDS = (1, 2)
 # samples per pixel of the approximation's exact integrator: the tier's 16,
-# and 4 (the grid, not the pixel's samples, sets its error)
-APPROX_SPP = (16, 4, 1)
+# then 4, 2 and 1 (the grid, not the pixel's samples, sets its error; at
+# few samples the grid's fixed cost weighs against single scattering)
+APPROX_SPP = (16, 4, 2, 1)
 
 
 def light_cycles(args, out):

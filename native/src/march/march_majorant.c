@@ -63,8 +63,31 @@ static float cache_floor(const march_cache *c, aabb box)
 int march_majorant_build(march_majorant *m, const wisp_volume *v, const march_cache *c, aabb box,
                          float scale, float t)
 {
-    majorant_dims(m, box);
     m->scale = scale;
+    if (!(c && c->node) && v->model->min_density) {
+        /* the model's bounds over the whole box already meet (a uniform
+         * box): the one cell the grid below would collapse to, without
+         * asking for every cell's bounds */
+        vec3 size = v3_sub(box.max, box.min);
+        float bound = v->model->max_density(v, box, t), low = v->model->min_density(v, box, t);
+        bound = bound > 0.0f ? (bound < 1e20f ? bound : 1e20f) : 0.0f;
+        if (bound > 0.0f && low == bound) {
+            m->n[0] = m->n[1] = m->n[2] = 1;
+            m->box = box;
+            m->inv_cell = v3(size.x > 0.0f ? 1.0f / size.x : 0.0f, size.y > 0.0f ? 1.0f / size.y : 0.0f,
+                             size.z > 0.0f ? 1.0f / size.z : 0.0f);
+            m->cell_size = size;
+            m->cell = malloc(sizeof *m->cell);
+            m->floor = malloc(sizeof *m->floor);
+            if (!m->cell || !m->floor)
+                return 0;
+            m->cell[0] = bound;
+            m->floor[0] = bound * MAJORANT_FLOOR_SHRINK < bound ? bound * MAJORANT_FLOOR_SHRINK : bound;
+            m->exact = bound;
+            return 1;
+        }
+    }
+    majorant_dims(m, box);
     size_t cells = (size_t)m->n[0] * (size_t)m->n[1] * (size_t)m->n[2];
     m->cell = malloc(cells * sizeof *m->cell);
     m->floor = malloc(cells * sizeof *m->floor);
