@@ -167,7 +167,6 @@ void march_majorant_release(march_majorant *m)
     m->cell = m->floor = NULL;
 }
 
-
 /* One axis of the slab test (aabb_intersect's arithmetic, in its order),
  * keeping 1 / d for the walk: 0 when the ray misses. */
 static inline int slab(float o, float d, float lo, float hi, float *a, float *b, float *id)

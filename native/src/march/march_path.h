@@ -77,14 +77,14 @@ static inline const uint32_t *path_ld_group(path_ld *ld, int g)
  * first few carry most of a cloud's light and are always followed. */
 #define PATH_RR_BOUNCES 3
 
-/* Russian roulette on a camera path's weight beta after each scattering: a
- * path whose weight's largest channel is below PATH_RR_WEIGHT goes on with
- * probability weight / PATH_RR_WEIGHT and is raised to that weight, so dim
- * paths end and bright ones are always followed.  Returns 0 when the path
- * ends. */
-#ifndef PATH_RR_WEIGHT
+/* Russian roulette on the weight beta of a path of march_path after each
+ * scattering: a path whose weight's largest channel is below
+ * PATH_RR_WEIGHT goes on with probability weight / PATH_RR_WEIGHT and is
+ * raised to that weight, so dim paths end and bright ones are always
+ * followed (0.25 measured best of 0.1, 0.15, 0.25 and 0.5 on the Cycles
+ * tier's boxes and cumulus, docs/rendering.md 2.3).  Returns 0 when the
+ * path ends. */
 #define PATH_RR_WEIGHT 0.25f
-#endif
 static inline int march_path_roulette(vec3 *beta, rng_stream *r)
 {
     float m = v3_max_coord(*beta);
