@@ -81,9 +81,9 @@ static inline const uint32_t *path_ld_group(path_ld *ld, int g)
  * scattering: a path whose weight's largest channel is below
  * PATH_RR_WEIGHT goes on with probability weight / PATH_RR_WEIGHT and is
  * raised to that weight, so dim paths end and bright ones are always
- * followed (0.25 measured best of 0.1, 0.15, 0.25 and 0.5 on the Cycles
- * tier's boxes and cumulus, docs/rendering.md 2.3).  Returns 0 when the
- * path ends. */
+ * followed (of 0.1, 0.15, 0.25 and 0.5, 0.25 gave the Cycles tier's boxes
+ * the least error for the time and the cumulus the same within noise,
+ * docs/rendering.md 2.3).  Returns 0 when the path ends. */
 #define PATH_RR_WEIGHT 0.25f
 static inline int march_path_roulette(vec3 *beta, rng_stream *r)
 {
