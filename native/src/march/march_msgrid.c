@@ -20,8 +20,6 @@
  * a node informs that node alone. */
 #define PHOTON_SHARE 8
 
-static float vmax3(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
-
 /* The majorant cell of coordinate f on an axis of n cells, clamped in
  * float before the cast: past -2 or n + 1 every neighbour is outside the
  * grid anyway, and a node of bounds far larger than their cells (or a NaN)
@@ -250,7 +248,7 @@ static wisp_status grid_photons(march_ctx *mc, march_scratch *scratch, int nthre
     float mean = pl.power / (float)photons; /* a photon's mean power */
     for (size_t v = 0; ok && v < nv; v++) {
         const march_msgrid *g = &mc->volumes[v].ms;
-        to_units[v] = MSGRID_FIXED * vmax3(g->inv_h) / mean;
+        to_units[v] = MSGRID_FIXED * v3_max_coord(g->inv_h) / mean;
         for (int t = 0; ok && t < nthreads && g->node; t++)
             ok = (acc[(size_t)t * nv + v] = calloc(6 * grid_count(g), sizeof **acc)) != NULL;
     }
@@ -370,10 +368,10 @@ static wisp_status grid_paths(march_ctx *mc, march_scratch *scratch, int nthread
 static int other_sources(const march_ctx *mc)
 {
     const wisp_scene *s = mc->scene;
-    if (s->solid_count || vmax3(s->ambient) > 0.0f)
+    if (s->solid_count || v3_max_coord(s->ambient) > 0.0f)
         return 1;
     for (size_t v = 0; v < mc->volume_count; v++)
-        if (mc->volumes[v].emitter || vmax3(mc->volumes[v].emission) > 0.0f)
+        if (mc->volumes[v].emitter || v3_max_coord(mc->volumes[v].emission) > 0.0f)
             return 1;
     return 0;
 }

@@ -1,6 +1,7 @@
 /* march_photon.c: light tracing (march_photon.h): photons from the lights,
- * delta tracking, spectral tracking's weights, phase sampling, Russian
- * roulette, as the camera paths of march_path.c. */
+ * delta tracking and spectral tracking's weights as the camera paths of
+ * march_path.c, phase sampling, and Russian roulette on every weight below
+ * 1 after PATH_RR_BOUNCES scatterings. */
 #include "march_photon.h"
 
 #include <math.h>
@@ -11,7 +12,6 @@
 
 #define PHOTON_PI 3.14159265f
 
-static float vmax(vec3 v) { return fmaxf(v.x, fmaxf(v.y, v.z)); }
 static float grey(vec3 v) { return (v.x + v.y + v.z) * (1.0f / 3.0f); }
 
 int march_photon_usable(const march_ctx *mc)
@@ -176,7 +176,7 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
         /* a solid between the light and the photon's start casts its shadow too */
         if (s->solid_count && solids_occlude(s->solids, s->solid_count, o, from, 0.0f, INFINITY))
             return;
-        if (!(vmax(w0) > 0.0f))
+        if (!(v3_max_coord(w0) > 0.0f))
             return;
     }
 
@@ -212,7 +212,7 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
                 float dist;
                 march_light_geometry(L, e.p, &to, &dist, &I);
                 w0 = v3_scale(I, 4.0f * PHOTON_PI * cone * dist * dist * share);
-                if (!(vmax(w0) > 0.0f) || !isfinite(vmax(w0)))
+                if (!(v3_max_coord(w0) > 0.0f) || !isfinite(v3_max_coord(w0)))
                     return;
             }
             bounces++;
@@ -226,7 +226,7 @@ void march_photon_trace(const march_ctx *mc, march_scratch *sc, const march_phot
         if (!scattered)
             return;
         if (bounces >= PATH_RR_BOUNCES) {
-            float q = fminf(1.0f, vmax(beta));
+            float q = fminf(1.0f, v3_max_coord(beta));
             if (rng_01(r) >= q)
                 return;
             beta = v3_scale(beta, 1.0f / q);

@@ -7,8 +7,9 @@
  * has an angular diameter; a point light towards the volumes' bounding
  * sphere; or, with sky_light, the background from a uniformly drawn
  * direction), flies by delta tracking, scatters by each volume's phase
- * with spectral tracking's weights, ends at a solid, by Russian roulette,
- * or at its max_bounces + 1-th real collision, as a camera path does.
+ * with spectral tracking's weights, and ends at a solid, by Russian
+ * roulette (its own rule, march_photon.c), or at its max_bounces + 1-th
+ * real collision.
  * Every tentative collision after its first scattering is handed to a
  * callback (march_photon_track_fn), from which the grid estimates the
  * fluence of the light that has scattered at least once, (4 pi) J of
